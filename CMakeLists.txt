@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.20)
+project(rbcshape VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+# Must precede find_package(CGAL), which warns on an empty build type.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RBC_WARNINGS_AS_ERRORS "Treat warnings in rbcshape's own code as errors" OFF)
+option(RBC_BUILD_TESTS "Build the test suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(CLI11 2 REQUIRED CONFIG)
+
+# Warnings for our targets only (never global flags).
+add_library(rbc_warnings INTERFACE)
+target_compile_options(rbc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       $<$<BOOL:${RBC_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# The code version recorded in every output.
+execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE RBC_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RBC_GIT_DESCRIBE)
+  set(RBC_GIT_DESCRIBE "unknown")
+endif()
+configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.h @ONLY)
+
+add_subdirectory(src)
+if(RBC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

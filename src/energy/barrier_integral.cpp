@@ -1,0 +1,138 @@
+#include "energy/barrier_integral.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace rbc::energy {
+namespace {
+
+constexpr int kMaxSeriesTerms = 64;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+long double binomial(int n, int k) {
+  if (k < 0 || k > n) return 0.0L;
+  long double c = 1.0L;
+  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+  return c;
+}
+
+// Adds coef / (p^a q^b) as partial fractions in 1/p^i and 1/q^j, using p + q = W.
+void add_partial_fractions(int a, int b, long double coef, long double W, std::vector<long double>& cp,
+                           std::vector<long double>& cq) {
+  if (a == 0) {
+    cq[b] += coef;
+    return;
+  }
+  if (b == 0) {
+    cp[a] += coef;
+    return;
+  }
+  for (int i = 1; i <= a; ++i) cp[i] += coef * binomial(a + b - i - 1, b - 1) / std::pow(W, a + b - i);
+  for (int j = 1; j <= b; ++j) cq[j] += coef * binomial(a + b - j - 1, a - 1) / std::pow(W, a + b - j);
+}
+
+}  // namespace
+
+BarrierIntegral::BarrierIntegral(double lower, double upper, int n) : lo_(lower), hi_(upper), n_(n) {
+  if (!(lower < 0.0) || !(upper > 0.0) || !std::isfinite(lower) || !std::isfinite(upper))
+    throw std::invalid_argument("barrier law needs limits lower < 0 < upper, got (" + std::to_string(lower) + ", " +
+                                std::to_string(upper) + ")");
+  if (n < 1) throw std::invalid_argument("barrier law power n must be >= 1, got " + std::to_string(n));
+
+  // Closed form: Φ = δ²/2 + Σ_k C(n,k) J_k, with ψ/(pq)^k = [U/(p^(k-1) q^k) + L/(p^k q^(k-1))]/W.
+  const long double L = lo_, U = hi_, W = U - L;
+  std::vector<long double> cp(n + 1, 0.0L), cq(n + 1, 0.0L);
+  for (int k = 1; k <= n; ++k) {
+    const long double w = binomial(n, k) / W;
+    add_partial_fractions(k - 1, k, w * U, W, cp, cq);
+    add_partial_fractions(k, k - 1, w * L, W, cp, cq);
+  }
+  cp_.assign(cp.begin(), cp.end());
+  cq_.assign(cq.begin(), cq.end());
+
+  // Series: g = 1/(c0 + c1 ψ − ψ²) with c0 = −LU, c1 = L + U; then (1 + g)^n; Φ = Σ H_k δ^(k+2)/(k+2).
+  const long double c0 = -L * U, c1 = L + U;
+  std::vector<long double> g(kMaxSeriesTerms, 0.0L);
+  g[0] = 1.0L / c0;
+  g[1] = -c1 * g[0] / c0;
+  for (int k = 2; k < kMaxSeriesTerms; ++k) g[k] = (g[k - 2] - c1 * g[k - 1]) / c0;
+  std::vector<long double> h = g, H(kMaxSeriesTerms, 0.0L);
+  h[0] += 1.0L;
+  H[0] = 1.0L;
+  for (int m = 0; m < n; ++m) {
+    std::vector<long double> next(kMaxSeriesTerms, 0.0L);
+    for (int i = 0; i < kMaxSeriesTerms; ++i)
+      for (int j = 0; i + j < kMaxSeriesTerms; ++j) next[i + j] += H[i] * h[j];
+    H.swap(next);
+  }
+  series_.resize(kMaxSeriesTerms);
+  for (int k = 0; k < kMaxSeriesTerms; ++k) series_[k] = static_cast<double>(H[k] / (k + 2));
+  series_radius_ = 0.25 * std::min(-lo_, hi_);
+  for (int b = 0; b < 8; ++b) {
+    bin_radius_[b] = std::ldexp(series_radius_, b - 7);
+    // Smallest count whose neglected tail is below 1e-18 of the leading term at this radius.
+    long double tail = 0.0L;
+    int count = kMaxSeriesTerms;
+    for (int k = kMaxSeriesTerms - 1; k > 0; --k) {
+      tail += std::abs(static_cast<long double>(series_[k])) * std::pow(static_cast<long double>(bin_radius_[b]), k);
+      if (tail > 1e-18L * std::abs(static_cast<long double>(series_[0]))) break;
+      count = k;
+    }
+    bin_terms_[b] = count;
+  }
+}
+
+double BarrierIntegral::phi_series(double d) const {
+  // Only as many terms as this |δ| needs: tiny δ (most elements near equilibrium) costs a few FMAs.
+  const double ad = std::abs(d);
+  int terms = kMaxSeriesTerms;
+  for (int b = 0; b < 8; ++b)
+    if (ad <= bin_radius_[b]) {
+      terms = bin_terms_[b];
+      break;
+    }
+  double s = 0.0;
+  for (int k = terms - 1; k >= 0; --k) s = s * d + series_[k];
+  return s * d * d;
+}
+
+double BarrierIntegral::phi_closed(double d) const {
+  if (!(d > lo_ && d < hi_)) return kInf;
+  const double lp = std::log1p(d / -lo_);  // ln(p/p0), p = δ − δL
+  const double lq = std::log1p(-d / hi_);  // ln(q/q0), q = δU − δ
+  double s = 0.5 * d * d + cp_[1] * lp - cq_[1] * lq;
+  for (int i = 2; i <= n_; ++i) {
+    const double e = 1.0 - i;
+    s += cp_[i] * std::pow(-lo_, e) * std::expm1(e * lp) / e;
+    s -= cq_[i] * std::pow(hi_, e) * std::expm1(e * lq) / e;
+  }
+  return s;
+}
+
+double BarrierIntegral::phi(double d) const {
+  if (!(d > lo_ && d < hi_)) return kInf;
+  return std::abs(d) <= series_radius_ ? phi_series(d) : phi_closed(d);
+}
+
+double BarrierIntegral::force(double d) const {
+  if (!(d > lo_ && d < hi_)) return d > 0 ? kInf : -kInf;
+  const double base = 1.0 + 1.0 / ((d - lo_) * (hi_ - d));
+  double b = 1.0;
+  for (int i = 0; i < n_; ++i) b *= base;
+  return d * b;
+}
+
+double BarrierIntegral::stiffness(double d) const {
+  if (!(d > lo_ && d < hi_)) return kInf;
+  const double p = d - lo_, q = hi_ - d;
+  const double g = 1.0 / (p * q);
+  const double base = 1.0 + g;
+  double b1 = 1.0;  // base^(n-1)
+  for (int i = 1; i < n_; ++i) b1 *= base;
+  const double dg = (p - q) * g * g;
+  return b1 * base + n_ * d * b1 * dg;
+}
+
+}  // namespace rbc::energy

@@ -1,0 +1,52 @@
+#pragma once
+// The nonlinear force law of Tan's model (MODEL.md §5.1, Eq. 17) in units of k̂:
+//   f(δ) = δ [1 + g(δ)]^n,   g(δ) = 1 / ((δ − δL)(δU − δ)),   δL < 0 < δU,
+// and its energy integral Φ_n(δ) = ∫_0^δ f(ψ) dψ (Eq. 19), so that Û = k̂ Φ_n.
+//
+// Φ_n is evaluated two ways, each where it is accurate:
+//  * a power series about 0 (coefficients computed once, in long double), for
+//    |δ| ≤ 0.25·min(−δL, δU); the closed form cancels badly there;
+//  * the closed form of MODEL §5.3 for any integer n ≥ 1, with every
+//    ∫p^(−i) written through log1p/expm1 so that no single piece cancels.
+// MODEL §5.3 suggests Gauss–Legendre for small δ; the series is as accurate and
+// several times cheaper per element (one Horner loop, no pow), which matters
+// because it runs ~20 000 times per energy evaluation.
+#include <array>
+#include <vector>
+
+namespace rbc::energy {
+
+class BarrierIntegral {
+ public:
+  /// lower < 0 < upper, n ≥ 1. Throws std::invalid_argument otherwise.
+  BarrierIntegral(double lower, double upper, int n);
+
+  double lower() const { return lo_; }
+  double upper() const { return hi_; }
+  int n() const { return n_; }
+
+  /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU).
+  double phi(double d) const;
+  /// f(δ) = dΦ/dδ; +inf / −inf outside the limits.
+  double force(double d) const;
+  /// f′(δ) = d²Φ/dδ²; +inf outside the limits.
+  double stiffness(double d) const;
+  /// Nonlinearity ratio r = 1 + 1/((−δL)δU): the linear modulus is K = k̂ r^n (Eq. 20).
+  double ratio() const { return 1.0 + 1.0 / (-lo_ * hi_); }
+
+  /// The two evaluation paths, exposed so tests can check each where the other is valid.
+  double phi_series(double d) const;
+  double phi_closed(double d) const;
+
+ private:
+  double lo_, hi_;
+  int n_;
+  double series_radius_;            // 0.25·min(−δL, δU)
+  std::vector<double> series_;      // Φ = δ² Σ_k series_[k] δ^k
+  // Terms needed for full double precision when |δ| ≤ series_radius_/2^(7−b), b = 0..7.
+  std::array<double, 8> bin_radius_{};
+  std::array<int, 8> bin_terms_{};
+  std::vector<double> cp_, cq_;     // closed form: Σ_i cp_[i] ∫p^-i + Σ_j cq_[j] ∫q^-j, i,j = 1..n
+};
+
+}  // namespace rbc::energy

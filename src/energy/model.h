@@ -1,0 +1,49 @@
+#pragma once
+// The model of a scene: the list of terms it switches on, evaluated on one shared geometry.
+// Absent terms are never built, so they cost nothing; the geometry computes only what the
+// present terms need, once per evaluation, and one chain-rule pass gives the gradient.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "energy/term.h"
+
+namespace rbc::energy {
+
+struct Evaluation {
+  double total = 0;
+  std::vector<double> per_term;  // same order as Model::terms()
+  bool feasible = true;          // false: some element outside its limits (pure laws only)
+  Violation violation;
+};
+
+class Model {
+ public:
+  /// Terms from `p`; per-element references are taken from `reference_x` (the stress-free mesh).
+  /// continued = true gives the line-search-safe laws (C² continuation beyond p.continuation of each limit).
+  Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, const ModelParams& p, bool continued);
+
+  const std::vector<std::unique_ptr<Term>>& terms() const { return terms_; }
+  const ModelParams& params() const { return params_; }
+  const mesh::TriMesh& mesh() const { return mesh_; }
+  int dimension() const { return 3 * mesh_.num_vertices(); }
+
+  /// Energy at x; if grad is non-empty (size 3·#V) it is overwritten with ∇U.
+  /// only_term ≥ 0 restricts the evaluation to that term (index into terms()).
+  Evaluation evaluate(std::span<const double> x, std::span<double> grad = {}, int only_term = -1);
+
+  /// The geometry of the last evaluation (for measures and diagnostics).
+  const geometry::Geometry& geometry() const { return geom_; }
+  unsigned needs() const { return needs_; }
+
+ private:
+  const mesh::TriMesh& mesh_;
+  ModelParams params_;
+  std::vector<std::unique_ptr<Term>> terms_;
+  unsigned needs_ = 0;
+  geometry::Geometry geom_;
+  geometry::Adjoint adj_;
+};
+
+}  // namespace rbc::energy

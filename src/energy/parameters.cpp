@@ -1,0 +1,102 @@
+#include "energy/parameters.h"
+
+#include <cmath>
+
+namespace rbc::energy {
+
+std::string_view property_key(Property p) {
+  static constexpr std::array<std::string_view, 7> keys = {"spring", "bending", "local_area", "total_area",
+                                                           "volume", "ddad",    "diad"};
+  return keys[static_cast<int>(p)];
+}
+
+double Coefficient::khat(int n) const { return K / std::pow(ratio(), n); }
+
+double curvature_scale(const ModelParams& p) {
+  const double a0s = p.l0 * p.l0 / (2 * std::sqrt(3.0));  // equilateral edge area
+  return (p.bending_scale == BendingScale::TwoPi ? 2 * M_PI : M_PI) * p.l0 / a0s;
+}
+
+Coefficient coefficient(const ModelParams& p, Property prop) {
+  const double aL = p.alpha_L, aU = p.alpha_U;
+  switch (prop) {
+    case Property::Spring: return {prop, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, aL - 1, aU - 1};
+    case Property::Bending: return {prop, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -aU, aU};
+    case Property::LocalArea: return {prop, p.ka * p.a0, aL * aL - 1, aU * aU - 1};
+    case Property::TotalArea: return {prop, p.kA * p.A0, aL * aL - 1, aU * aU - 1};
+    case Property::Volume: return {prop, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
+    case Property::Ddad:
+      return {prop, M_PI * p.kad * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0 / p.A0, (p.beta_U - 1) * p.dA0 / p.A0};
+    case Property::Diad:
+      return {prop, M_PI * p.kad_prime * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0_prime / p.A0,
+              (p.beta_U - 1) * p.dA0_prime / p.A0};
+  }
+  return {prop, 0, -1, 1};
+}
+
+double nonlinear_khat(const ModelParams& p, Property prop) {
+  if (p.ade_khat == AdeKhat::FixedAtD && (prop == Property::Ddad || prop == Property::Diad)) {
+    ModelParams d = p;
+    d.dA0 = p.ade_khat_dA0;
+    d.dA0_prime = p.ade_khat_dA0_prime;
+    return coefficient(d, prop).khat(p.n);
+  }
+  return coefficient(p, prop).khat(p.n);
+}
+
+std::vector<ParamIssue> validate(const ModelParams& p) {
+  std::vector<ParamIssue> out;
+  auto need = [&out](bool ok, const char* key, std::string msg) {
+    if (!ok) out.push_back({key, std::move(msg)});
+  };
+  auto on = [&p](Property q) { return p.form_of(q) != TermForm::Off; };
+  auto nonlinear = [&p](Property q) { return p.form_of(q) == TermForm::Nonlinear; };
+  auto any_nonlinear = [&]() {
+    for (Property q : kAllProperties)
+      if (nonlinear(q)) return true;
+    return false;
+  };
+  const auto v = [](double x) { return std::to_string(x); };
+  need(!any_nonlinear() || p.n >= 1, "model.n", "the power n̂ must be an integer >= 1, got " + std::to_string(p.n));
+  if (any_nonlinear()) {
+    need(p.alpha_L > 0 && p.alpha_L < 1, "limits.alpha_L",
+         "alpha_L = " + v(p.alpha_L) + " must lie in (0, 1): the reference state must be inside the lower limit");
+    need(p.alpha_U > 1, "limits.alpha_U",
+         "alpha_U = " + v(p.alpha_U) + " must be > 1: the reference state must be inside the upper limit");
+    need(p.beta_L > 0 && p.beta_L < 1, "limits.beta_L",
+         "beta_L = " + v(p.beta_L) + " must lie in (0, 1): the target area difference must be inside its limits");
+    need(p.beta_U > 1, "limits.beta_U",
+         "beta_U = " + v(p.beta_U) + " must be > 1: the target area difference must be inside its limits");
+  }
+  need(!on(Property::Spring) || p.ks > 0, "moduli.ks", "shear modulus ks must be > 0 (or switch terms.spring off)");
+  need(!on(Property::Bending) || p.kb > 0, "moduli.kb", "bending modulus kb must be > 0 (or switch terms.bending off)");
+  need(!on(Property::LocalArea) || p.ka > 0, "moduli.ka", "local area modulus ka must be > 0 (or switch it off)");
+  need(!on(Property::TotalArea) || p.kA > 0, "moduli.kA", "total area modulus kA must be > 0 (or switch it off)");
+  need(!on(Property::Volume) || p.kv > 0, "moduli.kv", "volume modulus kv must be > 0 (or switch it off)");
+  need(!on(Property::Ddad) || p.kad > 0, "moduli.kad", "DDAD modulus kad must be > 0 (or switch it off)");
+  need(!on(Property::Diad) || p.kad_prime > 0, "moduli.kad_prime", "DIAD modulus kad_prime must be > 0");
+  need(!nonlinear(Property::Ddad) || p.dA0 > 0, "targets.dA0",
+       "the nonlinear DDAD term needs dA0 > 0 (its limits are multiples of dA0), got " + v(p.dA0));
+  need(!nonlinear(Property::Diad) || p.dA0_prime > 0, "targets.dA0_prime",
+       "the nonlinear DIAD term needs dA0_prime > 0 (its limits are multiples of dA0_prime), got " + v(p.dA0_prime));
+  need(p.ade_khat != AdeKhat::FixedAtD || (p.ade_khat_dA0 > 0 && p.ade_khat_dA0_prime > 0), "model.ade_khat_dA0",
+       "ade_khat = \"fixed_at_D\" needs positive ade_khat_dA0 and ade_khat_dA0_prime");
+  need(p.A0 > 0, "targets.A0", "target area A0 must be > 0");
+  need(p.V0 > 0, "targets.V0", "target volume V0 must be > 0");
+  if (p.A0 > 0 && p.V0 > 0) {
+    const double R0 = std::sqrt(p.A0 / (4 * M_PI)), vmax = 4.0 / 3.0 * M_PI * R0 * R0 * R0;
+    need(p.V0 < vmax, "targets.V0",
+         "V0 = " + v(p.V0) + " exceeds the volume of a sphere of area A0 (" + v(vmax) + "): no closed shape has it");
+  }
+  need(p.D0 > 0, "model.D0", "leaflet distance D0 must be > 0");
+  need(p.l0 > 0, "model.l0", "representative spring length l0 must be > 0");
+  need(p.a0 > 0, "model.a0", "representative triangle area a0 must be > 0");
+  need(p.continuation > 0.5 && p.continuation < 1, "model.continuation",
+       "continuation fraction must lie in (0.5, 1), got " + v(p.continuation));
+  need(p.diad_smoothing >= 0, "model.diad_smoothing", "DIAD smoothing must be >= 0");
+  need(p.wlc_x0 > 0 && p.wlc_x0 < 1, "spring.x0", "WLC x0 = l0/lmax must lie in (0, 1)");
+  need(p.pow_q >= 1, "spring.q", "POW exponent q must be >= 1");
+  return out;
+}
+
+}  // namespace rbc::energy

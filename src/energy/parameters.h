@@ -1,0 +1,76 @@
+#pragma once
+// The physical parameters of a scene, always in simulation units (l = 1 µm, ε = 4.142e-21 J).
+// Defaults are the paper's Table III bold values (MODEL §1.1). The config layer converts SI input
+// and fills this struct; nothing below it knows about files.
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rbc::energy {
+
+/// The seven geometric properties of Tan's model, one energy term each.
+enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad };
+inline constexpr std::array<Property, 7> kAllProperties = {Property::Spring,    Property::Bending, Property::LocalArea,
+                                                           Property::TotalArea, Property::Volume,  Property::Ddad,
+                                                           Property::Diad};
+/// Config key of a property ("spring", "bending", "local_area", "total_area", "volume", "ddad", "diad").
+std::string_view property_key(Property p);
+
+enum class TermForm { Off, Classic, Nonlinear };
+enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
+enum class BendingScale { TwoPi, Pi };           // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
+enum class AdeKhat { FixedAtD, PerStage };       // MODEL §10: ADE k̂ from the discocyte limits or the stage's
+
+struct ModelParams {
+  std::array<TermForm, 7> form{TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear,
+                               TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear};
+  int n = 2;  // power n̂ of the nonlinear law
+  References references = References::StressFree;
+  BendingScale bending_scale = BendingScale::TwoPi;
+  AdeKhat ade_khat = AdeKhat::FixedAtD;
+  double ade_khat_dA0 = 0.17, ade_khat_dA0_prime = 0.259;  // the discocyte targets k̂ is fixed at
+
+  // Moduli (ε/l², ε, ε/l², ε/l², ε/l³, ε, ε).
+  double ks = 600, kb = 48, ka = 2.4e4, kA = 2.414e5, kv = 2.414e4, kad = 180, kad_prime = 180;
+  // Limits of Table I.
+  double alpha_L = 0.2, alpha_U = 2.5, beta_L = 0.05, beta_U = 15;
+  // Geometry of the model (l, l², l³).
+  double D0 = 0.002, A0 = 140, V0 = 93.48, dA0 = 0.17, dA0_prime = 0.259, m0 = 0;
+  double l0 = 0.251, a0 = 0.0273;  // representative element sizes: coefficient formulas only
+  double diad_smoothing = 0;       // ϵ of MODEL §6 (rad); 0 = exact |θ|
+  double continuation = 0.98;      // fraction of each limit beyond which the continued law is quadratic
+  // Classic WLC–POW spring (MODEL §4.1).
+  double wlc_x0 = 1.0 / 2.2;
+  int pow_q = 1;
+
+  TermForm form_of(Property p) const { return form[static_cast<int>(p)]; }
+};
+
+/// One parameter problem, named by its config key, found before anything is computed.
+struct ParamIssue {
+  std::string key, message;
+};
+/// Every infeasible or meaningless setting (limits excluding the reference, non-positive moduli
+/// of active terms, n̂ < 1, ΔA0 ≤ 0 for a nonlinear ADE term, …). Empty if the set is usable.
+std::vector<ParamIssue> validate(const ModelParams& p);
+
+/// Linear modulus K (Eq. 27), limits (Eqs. 21–26) and the coefficient k̂ (Eq. 28) of one property.
+struct Coefficient {
+  Property property;
+  double K;             // ε
+  double lower, upper;  // δL, δU
+  double ratio() const { return 1.0 + 1.0 / (-lower * upper); }
+  double khat(int n) const;
+};
+/// For the ADE terms the limits are the scene's (ΔA0, ΔA0′); K is the same either way, and k̂
+/// follows `ade_khat` (see nonlinear_khat).
+Coefficient coefficient(const ModelParams& p, Property prop);
+/// k̂ used by the nonlinear term: K/r^n with this scene's limits, except for the ADE terms under
+/// AdeKhat::FixedAtD, where r comes from the limits of (ade_khat_dA0, ade_khat_dA0_prime).
+double nonlinear_khat(const ModelParams& p, Property prop);
+
+/// Curvature scale m_c of the nonlinear bending variable δm = (m − m0)/m_c (MODEL §4.2).
+double curvature_scale(const ModelParams& p);
+
+}  // namespace rbc::energy

@@ -1,0 +1,165 @@
+#include "energy/term.h"
+
+#include <cmath>
+
+namespace rbc::energy {
+namespace {
+
+double usage(double d, double lo, double hi) {
+  if (d > 0 && std::isfinite(hi)) return d / hi;
+  if (d < 0 && std::isfinite(lo)) return d / lo;
+  return 0;
+}
+
+double law_lower(const Law& law) {
+  return std::visit([](const auto& l) { return l.lower(); }, law);
+}
+double law_upper(const Law& law) {
+  return std::visit([](const auto& l) { return l.upper(); }, law);
+}
+
+template <class M>
+class ElementTerm final : public Term {
+ public:
+  ElementTerm(Property p, TermForm f, M measure, Law law, std::vector<double> weight)
+      : prop_(p), form_(f), measure_(std::move(measure)), law_(std::move(law)), weight_(std::move(weight)) {}
+  Property property() const override { return prop_; }
+  TermForm form() const override { return form_; }
+  unsigned needs() const override { return M::needs; }
+
+  double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
+    return std::visit([&](const auto& law) { return run(law, g, adj, violation); }, law_);
+  }
+
+  LimitUsage limit_usage(const Geometry& g) const override {
+    LimitUsage u;
+    const double lo = law_lower(law_), hi = law_upper(law_);
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double f = usage(measure_.delta(g, e), lo, hi);
+      if (f > u.fraction) u = {f, e};
+    }
+    return u;
+  }
+
+ private:
+  template <class L>
+  double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
+    double energy = 0;
+    const bool weighted = !weight_.empty();
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double d = measure_.delta(g, e);
+      const LawValue v = law(d);
+      if (!std::isfinite(v.u)) {
+        if (violation) *violation = {name(), e, d, law.lower(), law.upper()};
+        return kInf;
+      }
+      const double w = weighted ? weight_[e] : 1.0;
+      energy += w * v.u;
+      if (adj) measure_.scatter(g, e, w * v.du, *adj);
+    }
+    return energy;
+  }
+
+  Property prop_;
+  TermForm form_;
+  M measure_;
+  Law law_;
+  std::vector<double> weight_;  // empty: all 1
+};
+
+template <class M>
+class GlobalTerm final : public Term {
+ public:
+  GlobalTerm(Property p, TermForm f, M measure, Law law, double target, double norm)
+      : prop_(p), form_(f), measure_(std::move(measure)), law_(std::move(law)), target_(target), norm_(norm) {}
+  Property property() const override { return prop_; }
+  TermForm form() const override { return form_; }
+  unsigned needs() const override { return M::needs; }
+
+  double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
+    const double d = delta(g);
+    const LawValue v = energy::evaluate(law_, d);
+    if (!std::isfinite(v.u)) {
+      if (violation) *violation = {name(), -1, d, law_lower(law_), law_upper(law_)};
+      return kInf;
+    }
+    if (adj) measure_.scatter(g, v.du / norm_, *adj);
+    return v.u;
+  }
+
+  LimitUsage limit_usage(const Geometry& g) const override {
+    return {usage(delta(g), law_lower(law_), law_upper(law_)), -1};
+  }
+
+ private:
+  double delta(const Geometry& g) const { return (measure_.value(g) - target_) / norm_; }
+  Property prop_;
+  TermForm form_;
+  M measure_;
+  Law law_;
+  double target_, norm_;
+};
+
+}  // namespace
+
+std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geometry& ref, bool continued) {
+  const TermForm form = p.form_of(prop);
+  if (form == TermForm::Off) return nullptr;
+  const bool nonlinear = form == TermForm::Nonlinear;
+  const Coefficient c = coefficient(p, prop);
+  // Built only for the nonlinear form: a classic term may legitimately have limits a barrier refuses.
+  auto barrier = [&]() -> Law {
+    return BarrierLaw(nonlinear_khat(p, prop), c.lower, c.upper, p.n, continued, p.continuation);
+  };
+  auto law = [&]() -> Law { return nonlinear ? barrier() : Law(QuadraticLaw{c.K}); };
+  const mesh::TriMesh& mesh = ref.mesh();
+  const bool uniform = p.references == References::Uniform;
+  switch (prop) {
+    case Property::Spring: {
+      std::vector<double> l0(mesh.num_edges(), p.l0);
+      if (!uniform)
+        for (int j = 0; j < mesh.num_edges(); ++j) l0[j] = ref.length(j);
+      if (nonlinear) return std::make_unique<ElementTerm<SpringStretch>>(prop, form, SpringStretch{l0}, barrier(), std::vector<double>{});
+      // Classic WLC–POW: energy l0_j · w(δ).
+      const Law wlc = WlcPowLaw(p.ks, p.l0, p.wlc_x0, p.pow_q, continued, p.continuation);
+      std::vector<double> weight = l0;
+      return std::make_unique<ElementTerm<SpringStretch>>(prop, form, SpringStretch{std::move(l0)}, wlc,
+                                                          std::move(weight));
+    }
+    case Property::LocalArea: {
+      std::vector<double> a0(mesh.num_faces(), p.a0);
+      if (!uniform)
+        for (int t = 0; t < mesh.num_faces(); ++t) a0[t] = ref.area(t);
+      if (nonlinear)
+        return std::make_unique<ElementTerm<TriangleStretch>>(prop, form, TriangleStretch{a0}, barrier(), std::vector<double>{});
+      std::vector<double> weight = a0;  // ka (a − a0)²/(2 a0) = (ka a0/2) δ²
+      return std::make_unique<ElementTerm<TriangleStretch>>(prop, form, TriangleStretch{std::move(a0)},
+                                                            QuadraticLaw{p.ka}, std::move(weight));
+    }
+    case Property::Bending: {
+      if (nonlinear)
+        return std::make_unique<ElementTerm<EdgeCurvature>>(
+            prop, form, EdgeCurvature{mesh.num_edges(), p.m0, curvature_scale(p)}, barrier(), std::vector<double>{});
+      // Helfrich-consistent (kb/2)(m − m0)² a^s, or the literal-limit reading 2 kb (m − m0)² a^s.
+      const double K = (p.bending_scale == BendingScale::TwoPi ? 1.0 : 4.0) * p.kb;
+      return std::make_unique<ElementTerm<BendingDensity>>(prop, form, BendingDensity{mesh.num_edges(), p.m0},
+                                                           QuadraticLaw{K}, std::vector<double>{});
+    }
+    case Property::TotalArea:
+      return std::make_unique<GlobalTerm<TotalAreaMeasure>>(prop, form, TotalAreaMeasure{},
+                                                            law(), p.A0, p.A0);
+    case Property::Volume:
+      return std::make_unique<GlobalTerm<VolumeMeasure>>(prop, form, VolumeMeasure{},
+                                                         law(), p.V0, p.V0);
+    case Property::Ddad:
+      return std::make_unique<GlobalTerm<DdadMeasure>>(prop, form, DdadMeasure{p.D0},
+                                                       law(), p.dA0, p.A0);
+    case Property::Diad:
+      return std::make_unique<GlobalTerm<DiadMeasure>>(prop, form, DiadMeasure{p.D0, p.diad_smoothing},
+                                                       law(), p.dA0_prime,
+                                                       p.A0);
+  }
+  return nullptr;
+}
+
+}  // namespace rbc::energy

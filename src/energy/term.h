@@ -1,0 +1,44 @@
+#pragma once
+// A term = a measure (δ per element, or one global δ) + a law U(δ) + per-element weights.
+// One virtual call per term per evaluation; the element loop inside is monomorphic.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "energy/law.h"
+#include "energy/measures.h"
+#include "energy/parameters.h"
+
+namespace rbc::energy {
+
+/// The first element found outside its limits in a pure-law evaluation.
+struct Violation {
+  std::string term;
+  int element = -1;  // −1 for a global term
+  double delta = 0, lower = 0, upper = 0;
+};
+
+/// How close the elements of a term come to their limits: max of δ/δU (δ > 0) or δ/δL (δ < 0).
+struct LimitUsage {
+  double fraction = 0;  // 1 = at a limit; 0 for laws without limits
+  int element = -1;
+};
+
+class Term {
+ public:
+  virtual ~Term() = default;
+  virtual Property property() const = 0;
+  virtual TermForm form() const = 0;
+  std::string name() const { return std::string(property_key(property())); }
+  virtual unsigned needs() const = 0;
+  /// U of this term at the geometry's coordinates. If adj is non-null, adds ∂U/∂(l, θ, a, V).
+  /// If an element is outside its limits (pure law), returns +inf and fills *violation.
+  virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
+  virtual LimitUsage limit_usage(const Geometry& g) const = 0;
+};
+
+/// Builds the term of one property in the form the parameters ask for; nullptr if it is off.
+/// reference_x: the stress-free coordinates that define per-element references l0_j, a0_t.
+std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geometry& reference, bool continued);
+
+}  // namespace rbc::energy

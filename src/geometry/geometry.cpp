@@ -1,0 +1,150 @@
+#include "geometry/geometry.h"
+
+#include <cmath>
+
+namespace rbc::geometry {
+namespace {
+
+inline void sub(const double* a, const double* b, double* out) {
+  out[0] = a[0] - b[0], out[1] = a[1] - b[1], out[2] = a[2] - b[2];
+}
+inline void cross(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline void axpy(double s, const double* a, double* out) {
+  out[0] += s * a[0], out[1] += s * a[1], out[2] += s * a[2];
+}
+
+}  // namespace
+
+void Adjoint::reset(const mesh::TriMesh& m) {
+  dl.assign(m.num_edges(), 0.0);
+  dtheta.assign(m.num_edges(), 0.0);
+  da.assign(m.num_faces(), 0.0);
+  dV = 0;
+}
+
+Geometry::Geometry(const mesh::TriMesh& mesh)
+    : mesh_(mesh),
+      len_(mesh.num_edges()),
+      unit_(3 * mesh.num_edges()),
+      normal_(3 * mesh.num_faces()),
+      area_(mesh.num_faces()),
+      theta_(mesh.num_edges()) {}
+
+void Geometry::update(std::span<const double> x, unsigned needs) {
+  x_ = x;
+  if (needs & kAngles) needs |= kAreas | kLengths;
+  const auto& faces = mesh_.faces();
+  const auto& edges = mesh_.edges();
+  if (needs & kLengths)
+    for (int j = 0; j < mesh_.num_edges(); ++j) {
+      double* e = &unit_[3 * j];
+      sub(&x[3 * edges[j].v2], &x[3 * edges[j].v1], e);
+      const double l = std::sqrt(dot(e, e));
+      len_[j] = l;
+      e[0] /= l, e[1] /= l, e[2] /= l;
+    }
+  if (needs & (kAreas | kVolume)) {
+    double vol = 0;
+    for (int t = 0; t < mesh_.num_faces(); ++t) {
+      const double *p = &x[3 * faces[t][0]], *q = &x[3 * faces[t][1]], *r = &x[3 * faces[t][2]];
+      double u[3], w[3], n[3], qr[3];
+      sub(q, p, u);
+      sub(r, p, w);
+      cross(u, w, n);
+      const double nn = std::sqrt(dot(n, n));
+      area_[t] = 0.5 * nn;
+      for (int k = 0; k < 3; ++k) normal_[3 * t + k] = n[k] / nn;
+      cross(q, r, qr);
+      vol += dot(p, qr);
+    }
+    volume_ = vol / 6.0;
+  }
+  if (needs & kAngles)
+    for (int j = 0; j < mesh_.num_edges(); ++j) {
+      const double *na = &normal_[3 * edges[j].fa], *nb = &normal_[3 * edges[j].fb];
+      double c[3];
+      cross(na, nb, c);
+      theta_[j] = std::atan2(dot(c, &unit_[3 * j]), dot(na, nb));
+    }
+}
+
+double Geometry::total_area() const {
+  double s = 0;
+  for (double a : area_) s += a;
+  return s;
+}
+
+double Geometry::delta_a(double D0) const {
+  double s = 0;
+  for (int j = 0; j < mesh_.num_edges(); ++j) s += len_[j] * theta_[j];
+  return D0 * s;
+}
+
+double Geometry::delta_a_prime(double D0, double eps) const {
+  double s = 0;
+  for (int j = 0; j < mesh_.num_edges(); ++j) s += len_[j] * smooth_abs(theta_[j], eps);
+  return D0 * s;
+}
+
+void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
+  const auto& faces = mesh_.faces();
+  const auto& edges = mesh_.edges();
+  const std::span<const double> x = x_;
+  if (!adj.dl.empty())
+    for (int j = 0; j < mesh_.num_edges(); ++j) {
+      const double d = adj.dl[j];
+      if (d == 0) continue;
+      axpy(d, &unit_[3 * j], &g[3 * edges[j].v2]);
+      axpy(-d, &unit_[3 * j], &g[3 * edges[j].v1]);
+    }
+  if (!adj.dtheta.empty())
+    for (int j = 0; j < mesh_.num_edges(); ++j) {
+      const double d = adj.dtheta[j];
+      if (d == 0) continue;
+      const mesh::Edge& E = edges[j];
+      const double l = len_[j];
+      const double *x1 = &x[3 * E.v1], *x3 = &x[3 * E.w3], *x4 = &x[3 * E.w4];
+      double r3[3], r4[3];
+      sub(x3, x1, r3);
+      sub(x4, x1, r4);
+      const double* e = &unit_[3 * j];
+      const double s3 = dot(r3, e) / l, s4 = dot(r4, e) / l;
+      // n/h with h = 2a/l the wing height (MODEL §6 hinge gradient).
+      const double ca = d * l / (2 * area_[E.fa]), cb = d * l / (2 * area_[E.fb]);
+      const double *na = &normal_[3 * E.fa], *nb = &normal_[3 * E.fb];
+      axpy(-ca, na, &g[3 * E.w3]);
+      axpy(-cb, nb, &g[3 * E.w4]);
+      axpy((1 - s3) * ca, na, &g[3 * E.v1]);
+      axpy((1 - s4) * cb, nb, &g[3 * E.v1]);
+      axpy(s3 * ca, na, &g[3 * E.v2]);
+      axpy(s4 * cb, nb, &g[3 * E.v2]);
+    }
+  if (!adj.da.empty())
+    for (int t = 0; t < mesh_.num_faces(); ++t) {
+      const double d = adj.da[t];
+      if (d == 0) continue;
+      const double* n = &normal_[3 * t];
+      for (int k = 0; k < 3; ++k) {
+        const int p = faces[t][k], q = faces[t][(k + 1) % 3], r = faces[t][(k + 2) % 3];
+        double qr[3], c[3];
+        sub(&x[3 * r], &x[3 * q], qr);
+        cross(n, qr, c);
+        axpy(0.5 * d, c, &g[3 * p]);  // ∂a/∂x_p = ½ n × (x_r − x_q)
+      }
+    }
+  if (adj.dV != 0)
+    for (int t = 0; t < mesh_.num_faces(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int p = faces[t][k], q = faces[t][(k + 1) % 3], r = faces[t][(k + 2) % 3];
+        double c[3];
+        cross(&x[3 * q], &x[3 * r], c);
+        axpy(adj.dV / 6.0, c, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
+      }
+}
+
+}  // namespace rbc::geometry

@@ -1,0 +1,65 @@
+#pragma once
+// Per-evaluation geometry of a mesh at coordinates x, and the one chain-rule pass that turns
+// derivatives with respect to the primitive quantities into vertex gradients.
+//
+// Every energy term of the model is a function of four primitive quantities only: edge lengths
+// l_j, dihedral angles θ_j, face areas a_t and the enclosed volume V (MODEL §3). So a term never
+// differentiates geometry itself: it adds ∂U/∂l_j, ∂U/∂θ_j, ∂U/∂a_t, ∂U/∂V into an Adjoint, and
+// Geometry::backprop applies ∂l/∂x, ∂θ/∂x, ∂a/∂x, ∂V/∂x once for all terms (MODEL §6).
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "mesh/tri_mesh.h"
+
+namespace rbc::geometry {
+
+/// Which primitive quantities an evaluation needs (bitmask; absent terms add nothing).
+enum Needs : unsigned { kLengths = 1, kAreas = 2, kAngles = 4, kVolume = 8 };
+
+/// ∂U/∂(primitive): one entry per edge (l, θ), per face (a), and the volume.
+struct Adjoint {
+  std::vector<double> dl, dtheta, da;
+  double dV = 0;
+  void reset(const mesh::TriMesh& m);
+};
+
+class Geometry {
+ public:
+  explicit Geometry(const mesh::TriMesh& mesh);
+
+  /// Recomputes the quantities in `needs` (angles imply areas and lengths) at x (3·#V doubles).
+  void update(std::span<const double> x, unsigned needs);
+
+  const mesh::TriMesh& mesh() const { return mesh_; }
+  std::span<const double> x() const { return x_; }
+  double length(int j) const { return len_[j]; }
+  double angle(int j) const { return theta_[j]; }
+  double area(int t) const { return area_[t]; }
+  /// Edge area a_j^s = (a_A + a_B)/3 (MODEL §3; Σ_j a_j^s = A).
+  double edge_area(int j) const { return (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]) / 3.0; }
+  double total_area() const;
+  double volume() const { return volume_; }
+  /// ΔA = D0 Σ l θ (DDAD) and ΔA′ = D0 Σ l |θ|_ϵ (DIAD, |θ|_ϵ = √(θ²+ϵ²) − ϵ; ϵ = 0: |θ|).
+  double delta_a(double D0) const;
+  double delta_a_prime(double D0, double eps) const;
+
+  /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
+  void backprop(const Adjoint& adj, std::span<double> grad) const;
+
+ private:
+  const mesh::TriMesh& mesh_;
+  std::span<const double> x_;
+  std::vector<double> len_, unit_;     // per edge: l, ê (3)
+  std::vector<double> normal_, area_;  // per face: unit normal n (3), a
+  std::vector<double> theta_;          // per edge
+  double volume_ = 0;
+};
+
+/// |θ|_ϵ and its derivative (the optional DIAD smoothing of MODEL §6; ϵ = 0 is the exact |θ|).
+inline double smooth_abs(double t, double eps) { return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t); }
+inline double smooth_sign(double t, double eps) {
+  return eps > 0 ? t / std::sqrt(t * t + eps * eps) : (t > 0 ? 1.0 : (t < 0 ? -1.0 : 0.0));
+}
+
+}  // namespace rbc::geometry

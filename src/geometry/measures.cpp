@@ -1,0 +1,126 @@
+#include "geometry/measures.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace rbc::geometry {
+namespace {
+
+// Eq. 31 applied to three eigenvalues.
+double deformation_index(const Eigen::Vector3d& I) {
+  const double s = I.sum();
+  return (std::pow(I[0] - I[1], 2) + std::pow(I[1] - I[2], 2) + std::pow(I[2] - I[0], 2)) / (2 * s * s);
+}
+
+struct Frame {
+  Eigen::Vector3d centre, u, v, axis;
+};
+
+// Thickness along the axis through point (a, b) of the (u, v) plane: distance between the outermost
+// crossings of that line with the surface, or −1 if it crosses fewer than twice.
+double thickness_at(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d>& local, double a, double b) {
+  double zmin = INFINITY, zmax = -INFINITY;
+  int hits = 0;
+  for (const mesh::Face& f : mesh.faces()) {
+    const Eigen::Vector3d &p = local[f[0]], &q = local[f[1]], &r = local[f[2]];
+    const double d = (q.x() - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (q.y() - p.y());
+    if (std::abs(d) < 1e-300) continue;
+    const double s = ((a - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (b - p.y())) / d;
+    const double t = ((q.x() - p.x()) * (b - p.y()) - (a - p.x()) * (q.y() - p.y())) / d;
+    if (s < 0 || t < 0 || s + t > 1) continue;
+    const double z = p.z() + s * (q.z() - p.z()) + t * (r.z() - p.z());
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+    ++hits;
+  }
+  return hits >= 2 ? zmax - zmin : -1.0;
+}
+
+}  // namespace
+
+double total_area(const mesh::TriMesh& mesh, std::span<const double> x) {
+  Geometry g(mesh);
+  g.update(x, kAreas);
+  return g.total_area();
+}
+
+double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x) {
+  Geometry g(mesh);
+  g.update(x, kVolume);
+  return g.volume();
+}
+
+double reduced_volume(double area, double volume) {
+  const double R0 = std::sqrt(area / (4 * M_PI));
+  return volume / (4.0 / 3.0 * M_PI * R0 * R0 * R0);
+}
+
+ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing) {
+  const mesh::TriMesh& mesh = g.mesh();
+  ShapeMeasures m{};
+  m.area = g.total_area();
+  m.volume = g.volume();
+  m.reduced_volume = reduced_volume(m.area, m.volume);
+  m.delta_a = g.delta_a(D0);
+  m.delta_a_prime = g.delta_a_prime(D0, diad_smoothing);
+  for (int j = 0; j < mesh.num_edges(); ++j) {
+    m.mean_length += g.length(j);
+    m.mean_curvature += g.angle(j) * g.length(j) / g.edge_area(j);
+  }
+  m.mean_length /= mesh.num_edges();
+  m.mean_curvature /= mesh.num_edges();
+  m.mean_area = m.area / mesh.num_faces();
+
+  const int nv = mesh.num_vertices();
+  const auto x = g.x();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  c /= nv;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < nv; ++i) {
+    const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
+    G += r * r.transpose();
+  }
+  G /= nv;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(G);  // ascending eigenvalues
+  const Eigen::Vector3d lambda = eig.eigenvalues();
+  m.asphericity_gyration = deformation_index(lambda);
+  m.asphericity_inertia = deformation_index(Eigen::Vector3d::Constant(lambda.sum()) - lambda);
+
+  // Disc frame: the axis is the principal direction of least spread.
+  const Eigen::Vector3d axis = eig.eigenvectors().col(0), u = eig.eigenvectors().col(1),
+                        v = eig.eigenvectors().col(2);
+  std::vector<Eigen::Vector3d> local(nv);
+  double rmax = 0;
+  for (int i = 0; i < nv; ++i) {
+    const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
+    local[i] = {r.dot(u), r.dot(v), r.dot(axis)};
+    rmax = std::max(rmax, std::hypot(local[i].x(), local[i].y()));
+  }
+  m.diameter = 2 * rmax;
+  // Thickness profile t(ρ), averaged over 8 azimuths; h_max its maximum, h_min its minimum inside
+  // the radius of that maximum (the dimple; for a convex shape the centre).
+  constexpr int kRadii = 48, kAzimuths = 8;
+  std::vector<double> profile(kRadii, -1.0);
+  for (int k = 0; k < kRadii; ++k) {
+    const double rho = 0.98 * rmax * k / (kRadii - 1);
+    double sum = 0;
+    int count = 0;
+    for (int a = 0; a < (k == 0 ? 1 : kAzimuths); ++a) {
+      const double phi = 2 * M_PI * a / kAzimuths;
+      const double t = thickness_at(mesh, local, rho * std::cos(phi), rho * std::sin(phi));
+      if (t >= 0) sum += t, ++count;
+    }
+    if (count) profile[k] = sum / count;
+  }
+  const int kmax = static_cast<int>(std::max_element(profile.begin(), profile.end()) - profile.begin());
+  m.h_max = profile[kmax];
+  m.h_min = m.h_max;
+  for (int k = 0; k <= kmax; ++k)
+    if (profile[k] >= 0) m.h_min = std::min(m.h_min, profile[k]);
+  return m;
+}
+
+}  // namespace rbc::geometry

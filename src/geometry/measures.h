@@ -1,0 +1,27 @@
+#pragma once
+// Whole-shape measures and diagnostics (MODEL §3, §9): the numbers a user compares with the
+// paper (A, V, v, ΔA, ΔA′, l̄, ā, m̄, asphericity, diameter, thicknesses).
+#include <span>
+
+#include "geometry/geometry.h"
+
+namespace rbc::geometry {
+
+double total_area(const mesh::TriMesh& mesh, std::span<const double> x);
+double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x);
+/// v = V / (4π R0³/3), R0 = √(A/4π).
+double reduced_volume(double area, double volume);
+
+struct ShapeMeasures {
+  double area, volume, reduced_volume;
+  double delta_a, delta_a_prime;             // µm²
+  double mean_length, mean_area, mean_curvature;  // l̄, ā, m̄ (m_j = θ_j l_j / a_j^s)
+  double asphericity_gyration, asphericity_inertia;  // Eq. 31 with gyration / inertia eigenvalues
+  double diameter;       // 2 × largest distance from the short principal axis
+  double h_min, h_max;   // thickness along that axis: dimple (minimum inside the rim) and rim maximum
+};
+
+/// All measures at the geometry's current coordinates (geometry must be updated with angles).
+ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing);
+
+}  // namespace rbc::geometry
