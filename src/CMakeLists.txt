@@ -2,6 +2,8 @@
 add_library(rbc_core STATIC
   mesh/tri_mesh.cpp
   mesh/shapes.cpp
+  mesh/mesh_io.cpp
+  util/atomic_file.cpp
   geometry/geometry.cpp
   geometry/measures.cpp
   energy/barrier_integral.cpp
@@ -9,6 +11,21 @@ add_library(rbc_core STATIC
   energy/parameters.cpp
   energy/term.cpp
   energy/model.cpp
+  energy/gradient_check.cpp
 )
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings)
+
+# The one CGAL translation unit, behind a plain-array header (compile cost and licence contained here).
+add_library(rbc_cgal STATIC mesh/cgal_tools.cpp)
+target_link_libraries(rbc_cgal PUBLIC rbc_core PRIVATE CGAL::CGAL rbc_warnings)
+
+# Scenes: TOML configs and the meshes they name.
+add_library(rbc_config STATIC config/scene.cpp config/scene_mesh.cpp)
+target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::tomlplusplus rbc_warnings)
+
+# Subcommands (no CLI library here) and the executable (the only CLI11 user).
+add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp)
+target_link_libraries(rbc_app PUBLIC rbc_config PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
+add_executable(rbcshape cli/main.cpp)
+target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)

@@ -35,6 +35,8 @@ class Term {
   /// If an element is outside its limits (pure law), returns +inf and fills *violation.
   virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
   virtual LimitUsage limit_usage(const Geometry& g) const = 0;
+  /// True if U is not differentiable where some θ_j = 0 (the exact |θ| of the DIAD term).
+  virtual bool kinked() const { return false; }
 };
 
 /// Builds the term of one property in the form the parameters ask for; nullptr if it is off.

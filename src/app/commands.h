@@ -1,0 +1,37 @@
+#pragma once
+// The subcommands of `rbcshape`, free of any command-line library: cli/main.cpp parses the
+// arguments (CLI11) and calls these. Each returns the process exit code.
+#include <string>
+#include <vector>
+
+namespace rbc::app {
+
+/// Exit codes shared by every command (documented in README).
+enum ExitCode { kOk = 0, kCheckFailed = 1, kBadInput = 2, kNotConverged = 3, kInterrupted = 4 };
+
+struct SceneArgs {
+  std::string scene;                 // empty: defaults
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  std::string mesh;                  // --mesh FILE
+  bool json = false;
+};
+
+int coefficients(const SceneArgs& a);
+int energy(const SceneArgs& a, bool continued);
+int check_gradient(const SceneArgs& a, double perturb, double tolerance);
+int config(const SceneArgs& a, bool defaults);
+
+struct MeshArgs {
+  std::string action;  // generate | remesh | check | convert
+  std::string input, output;
+  std::string shape = "sfs";
+  int level = 4;
+  double area = 140, reduced_volume = 0.94, radius = 3.3377906;
+  std::vector<double> axes{3.822692, 3.822692, 2.392029};
+  int vertices = 0;
+  double edge_length = 0;
+  int iterations = 5;
+};
+int mesh(const MeshArgs& a);
+
+}  // namespace rbc::app

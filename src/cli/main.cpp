@@ -1,0 +1,87 @@
+// rbcshape: equilibrium shapes of red blood cells and vesicles (Tan's nonlinear ADE model).
+// The only file that sees CLI11; every subcommand lives in src/app.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app/commands.h"
+#include "util/error.h"
+#include "util/version.h"
+
+namespace {
+
+void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool scene_required) {
+  auto* opt = cmd->add_option("scene", a.scene, "scene file (TOML)");
+  if (scene_required) opt->required();
+  cmd->add_option("--set", a.overrides, "override a config key, e.g. --set mesh.level=5 (repeatable)");
+  cmd->add_option("--mesh", a.mesh, "use this mesh file (.off/.ply/.obj) as the reference and start mesh");
+  cmd->add_flag("--json", a.json, "machine-readable output");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rbc::app;
+  CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
+  app.set_version_flag("--version", std::string(rbc::kVersion) + " (" + rbc::kGitDescribe + ")");
+  app.require_subcommand(1);
+
+  SceneArgs coef, en, grad, cfg;
+  auto* c_coef = app.add_subcommand("coefficients", "print Table II (K, limits, k̂ for n̂ = 1..3) for a parameter set");
+  add_scene_options(c_coef, coef, false);
+
+  bool continued = false;
+  auto* c_en = app.add_subcommand("energy", "per-term energies, gradient norms and all measures of a scene's mesh");
+  add_scene_options(c_en, en, true);
+  c_en->add_flag("--continued", continued, "use the continued (line-search) laws instead of the pure barrier laws");
+
+  double perturb = 0.01, tolerance = 1e-6;
+  auto* c_grad = app.add_subcommand("check-gradient", "finite-difference and Taylor check of every active term");
+  add_scene_options(c_grad, grad, true);
+  c_grad->add_option("--perturb", perturb, "random displacement (µm) added to the mesh first")->capture_default_str();
+  c_grad->add_option("--tolerance", tolerance, "largest accepted FD relative error")->capture_default_str();
+
+  bool defaults = false;
+  auto* c_cfg = app.add_subcommand("config", "print a scene resolved into simulation units, or the commented defaults");
+  add_scene_options(c_cfg, cfg, false);
+  c_cfg->add_flag("--defaults", defaults, "print the commented default scene");
+
+  MeshArgs ma;
+  auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
+  c_mesh->require_subcommand(1);
+  auto* m_gen = c_mesh->add_subcommand("generate", "icosphere mapped to a shape");
+  m_gen->add_option("--shape", ma.shape, "sfs | sphere | ellipsoid")->check(CLI::IsMember({"sfs", "sphere", "ellipsoid"}))->capture_default_str();
+  m_gen->add_option("--level", ma.level, "subdivisions 1..7")->check(CLI::Range(1, 7))->capture_default_str();
+  m_gen->add_option("--area", ma.area, "sfs: area (µm²)")->capture_default_str();
+  m_gen->add_option("--reduced-volume", ma.reduced_volume, "sfs: reduced volume")->capture_default_str();
+  m_gen->add_option("--radius", ma.radius, "sphere: radius (µm)")->capture_default_str();
+  m_gen->add_option("--axes", ma.axes, "ellipsoid: three semi-axes (µm)")->expected(3);
+  m_gen->add_option("-o,--output", ma.output, "output file (.off .ply .obj .vtp)")->required();
+  auto* m_rem = c_mesh->add_subcommand("remesh", "isotropic remeshing (CGAL)");
+  m_rem->add_option("input", ma.input)->required();
+  m_rem->add_option("-o,--output", ma.output)->required();
+  m_rem->add_option("--vertices", ma.vertices, "target vertex count");
+  m_rem->add_option("--edge-length", ma.edge_length, "target edge length (µm)");
+  m_rem->add_option("--iterations", ma.iterations)->capture_default_str();
+  auto* m_chk = c_mesh->add_subcommand("check", "closed, manifold, oriented, outward, no self-intersection; quality");
+  m_chk->add_option("input", ma.input)->required();
+  auto* m_cnv = c_mesh->add_subcommand("convert", "convert between .off .ply .obj (and write .vtp)");
+  m_cnv->add_option("input", ma.input)->required();
+  m_cnv->add_option("output", ma.output)->required();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (c_coef->parsed()) return coefficients(coef);
+    if (c_en->parsed()) return energy(en, continued);
+    if (c_grad->parsed()) return check_gradient(grad, perturb, tolerance);
+    if (c_cfg->parsed()) return config(cfg, defaults);
+    for (auto* sub : {m_gen, m_rem, m_chk, m_cnv})
+      if (sub->parsed()) ma.action = sub->get_name();
+    return mesh(ma);
+  } catch (const rbc::InputError& e) {
+    std::fprintf(stderr, "rbcshape: error: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rbcshape: error: %s\n", e.what());
+    return kBadInput;
+  }
+}

@@ -1,0 +1,473 @@
+#include "config/scene.h"
+
+#include <toml++/toml.h>
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "util/error.h"
+#include "util/version.h"
+
+namespace rbc::config {
+namespace {
+
+// ---- units ---------------------------------------------------------------------------------
+// value_SI = value_sim × si_per_sim (MODEL §1: l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).
+constexpr double kEps = 4.142e-21, kLen = 1e-6, kMass = 1e-9;
+const double kTau = kLen * std::sqrt(kMass / kEps);
+
+enum class Dim { None, Length, Area, Volume, Energy, Stiffness, Pressure, Force, Curvature, Time, Mass, Damping };
+struct DimInfo {
+  const char *sim, *si;
+  double si_per_sim;
+};
+DimInfo dim_info(Dim d) {
+  switch (d) {
+    case Dim::None: return {"", "", 1};
+    case Dim::Length: return {"µm", "m", kLen};
+    case Dim::Area: return {"µm²", "m²", kLen * kLen};
+    case Dim::Volume: return {"µm³", "m³", kLen * kLen * kLen};
+    case Dim::Energy: return {"ε", "J", kEps};
+    case Dim::Stiffness: return {"ε/µm²", "N/m", kEps / (kLen * kLen)};
+    case Dim::Pressure: return {"ε/µm³", "J/m³", kEps / (kLen * kLen * kLen)};
+    case Dim::Force: return {"ε/µm", "N", kEps / kLen};
+    case Dim::Curvature: return {"1/µm", "1/m", 1 / kLen};
+    case Dim::Time: return {"τ = 0.491356 s", "s", kTau};
+    case Dim::Mass: return {"m = 1e-9 kg", "kg", kMass};
+    case Dim::Damping: return {"m/τ", "kg/s", kMass / kTau};
+  }
+  return {"", "", 1};
+}
+
+// ---- schema ----------------------------------------------------------------------------------
+struct Context {
+  std::string file;
+  bool si = false;
+  std::set<std::string> overridden;
+  std::string where(const std::string& key, const toml::node* n) const {
+    if (overridden.count(key)) return "--set " + key;
+    const long line = n ? static_cast<long>(n->source().begin.line) : 0;
+    return file + (line > 0 ? ":" + std::to_string(line) : "");
+  }
+  [[noreturn]] void fail(const std::string& key, const toml::node* n, const std::string& what) const {
+    throw InputError(where(key, n) + ": key '" + key + "': " + what);
+  }
+};
+
+struct Entry {
+  std::string key, doc, range;
+  Dim dim = Dim::None;
+  std::function<void(Scene&, const toml::node&, const Context&)> read;
+  std::function<std::string(const Scene&)> show;
+};
+
+std::string toml_double(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
+}
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+double read_number(const std::string& key, const toml::node& n, const Context& c) {
+  if (auto v = n.value_exact<double>()) return *v;
+  if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
+  c.fail(key, &n, std::string("expected a number, got ") + type_name(n));
+}
+
+template <class Ref>
+Entry real(std::string key, std::string doc, Dim dim, Ref ref, double lo, double hi, bool open_lo = false) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  e.dim = dim;
+  e.range = (open_lo ? "(" : "[") + toml_double(lo) + ", " + toml_double(hi) + "]";
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    double v = read_number(key, n, c);
+    if (!std::isfinite(v)) c.fail(key, &n, "must be finite");
+    if (c.si) v /= dim_info(dim).si_per_sim;
+    if (v < lo || v > hi || (open_lo && v == lo))
+      c.fail(key, &n, "value " + toml_double(v) + " (simulation units) outside " + e.range);
+    ref(s) = v;
+  };
+  e.show = [=](const Scene& s) { return toml_double(ref(const_cast<Scene&>(s))); };
+  return e;
+}
+
+template <class Ref>
+Entry integer(std::string key, std::string doc, Ref ref, long lo, long hi) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  e.range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    auto v = n.value_exact<std::int64_t>();
+    if (!v) c.fail(key, &n, std::string("expected an integer, got ") + type_name(n));
+    if (*v < lo || *v > hi) c.fail(key, &n, "value " + std::to_string(*v) + " outside " + e.range);
+    ref(s) = static_cast<std::remove_reference_t<decltype(ref(s))>>(*v);
+  };
+  e.show = [=](const Scene& s) { return std::to_string(ref(const_cast<Scene&>(s))); };
+  return e;
+}
+
+template <class Ref>
+Entry boolean(std::string key, std::string doc, Ref ref) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  e.range = "true | false";
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    auto v = n.value_exact<bool>();
+    if (!v) c.fail(key, &n, std::string("expected true or false, got ") + type_name(n));
+    ref(s) = *v;
+  };
+  e.show = [=](const Scene& s) { return std::string(ref(const_cast<Scene&>(s)) ? "true" : "false"); };
+  return e;
+}
+
+/// A string, free (choices empty) or one of `choices`.
+template <class Ref>
+Entry word(std::string key, std::string doc, Ref ref, std::vector<std::string> choices) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  for (const auto& ch : choices) e.range += (e.range.empty() ? "" : " | ") + ch;
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    auto v = n.value_exact<std::string>();
+    if (!v) c.fail(key, &n, std::string("expected a string, got ") + type_name(n));
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), *v) == choices.end())
+      c.fail(key, &n, "'" + *v + "' is not one of " + e.range);
+    ref(s) = *v;
+  };
+  e.show = [=](const Scene& s) { return quoted(ref(const_cast<Scene&>(s))); };
+  return e;
+}
+
+/// An enum spelled as one of the given words.
+template <class E, class Ref>
+Entry choice(std::string key, std::string doc, Ref ref, std::vector<std::pair<std::string, E>> names) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  for (const auto& [w, v] : names) e.range += (e.range.empty() ? "" : " | ") + w;
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    auto v = n.value_exact<std::string>();
+    if (!v) c.fail(key, &n, std::string("expected a string, got ") + type_name(n));
+    for (const auto& [w, val] : names)
+      if (w == *v) {
+        ref(s) = val;
+        return;
+      }
+    c.fail(key, &n, "'" + *v + "' is not one of " + e.range);
+  };
+  e.show = [=](const Scene& s) {
+    for (const auto& [w, val] : names)
+      if (val == ref(const_cast<Scene&>(s))) return quoted(w);
+    return std::string("\"?\"");
+  };
+  return e;
+}
+
+template <class Ref>
+Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  e.dim = dim;
+  e.range = "three numbers > 0";
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) c.fail(key, &n, "expected an array of three numbers");
+    for (int k = 0; k < 3; ++k) {
+      double v = read_number(key, *a->get(k), c);
+      if (c.si) v /= dim_info(dim).si_per_sim;
+      if (!(v > 0) || !std::isfinite(v)) c.fail(key, &n, "semi-axes must be finite and > 0");
+      ref(s)[k] = v;
+    }
+  };
+  e.show = [=](const Scene& s) {
+    const auto& a = ref(const_cast<Scene&>(s));
+    return "[" + toml_double(a[0]) + ", " + toml_double(a[1]) + ", " + toml_double(a[2]) + "]";
+  };
+  return e;
+}
+
+#define REF(member) [](Scene& s) -> auto& { return s.member; }
+
+const std::vector<Entry>& schema() {
+  using energy::AdeKhat;
+  using energy::BendingScale;
+  using energy::References;
+  constexpr double big = 1e300;
+  static const std::vector<Entry> entries = [] {
+    std::vector<Entry> v = {
+        word("name", "scene name (names the default output folder out/<name>)", REF(name), {}),
+        word("units", "units of every number in this file: simulation (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg) or SI",
+             REF(units), {"simulation", "SI"}),
+        // mesh
+        word("mesh.source", "reference (stress-free) mesh: stress-free oblate spheroid, sphere, ellipsoid, or a file",
+             REF(mesh.source), {"sfs", "sphere", "ellipsoid", "file"}),
+        word("mesh.file", "mesh file (.off .ply .obj) for source = file, relative to this config file", REF(mesh.file),
+             {}),
+        integer("mesh.level", "icosphere subdivisions: 1..7 give 42, 162, 642, 2562, 10242, 40962, 163842 vertices",
+                REF(mesh.level), 1, 7),
+        real("mesh.area", "sfs: area of the mesh (exact, after rescaling)", Dim::Area, REF(mesh.area), 0, big, true),
+        real("mesh.reduced_volume", "sfs: reduced volume of the continuum spheroid", Dim::None,
+             REF(mesh.reduced_volume), 0, 1, true),
+        real("mesh.radius", "sphere: radius", Dim::Length, REF(mesh.radius), 0, big, true),
+        triple("mesh.axes", "ellipsoid: semi-axes along x, y, z", Dim::Length, REF(mesh.axes)),
+        integer("mesh.remesh_vertices", "> 0: remesh isotropically (CGAL) to about this many vertices; 0: keep",
+                REF(mesh.remesh_vertices), 0, 10000000),
+        // start
+        word("start.shape", "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
+                            "a file with the same connectivity",
+             REF(start.shape), {"reference", "sphere", "file"}),
+        word("start.file", "start mesh file for shape = file (same vertex count and faces as the reference)",
+             REF(start.file), {}),
+        real("start.perturb", "uniform random displacement amplitude per coordinate", Dim::Length, REF(start.perturb),
+             0, big),
+        integer("start.seed", "seed of the random perturbation", REF(start.seed), 0, 1L << 62),
+        // model
+        word("model.form", "what terms.X = \"on\" means: the paper's nonlinear barrier form or the classic linear form",
+             REF(form), {"nonlinear", "classic"}),
+        integer("model.n", "power n̂ of the nonlinear law (Eq. 17)", REF(model.n), 1, 12),
+        choice<References>("model.references",
+                           "per-element reference lengths/areas: each element's own in the stress-free mesh, or "
+                           "the representative l0, a0 for all (MODEL §2)",
+                           REF(model.references), {{"stress_free", References::StressFree}, {"uniform", References::Uniform}}),
+        choice<BendingScale>("model.bending_scale",
+                             "bending reading (MODEL §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
+                             "literal-limit m_c = π l0/a0s with a 4x classic energy",
+                             REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
+        choice<AdeKhat>("model.ade_khat",
+                        "ADE coefficients k̂ (MODEL §10): from the discocyte limits (ade_khat_dA0*), or Eq. 28 with "
+                        "this scene's limits",
+                        REF(model.ade_khat), {{"fixed_at_D", AdeKhat::FixedAtD}, {"per_stage", AdeKhat::PerStage}}),
+        real("model.ade_khat_dA0", "ΔA0 whose limits fix the DDAD k̂ under fixed_at_D", Dim::Area,
+             REF(model.ade_khat_dA0), 0, big),
+        real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed_at_D", Dim::Area,
+             REF(model.ade_khat_dA0_prime), 0, big),
+        real("model.D0", "leaflet separation", Dim::Length, REF(model.D0), 0, big, true),
+        real("model.l0", "representative spring length (coefficient formulas, uniform references)", Dim::Length,
+             REF(model.l0), 0, big, true),
+        real("model.a0", "representative triangle area (coefficient formulas, uniform references)", Dim::Area,
+             REF(model.a0), 0, big, true),
+        real("model.m0", "spontaneous edge curvature", Dim::Curvature, REF(model.m0), -big, big),
+        real("model.diad_smoothing", "ϵ in |θ| ≈ √(θ²+ϵ²) − ϵ for the DIAD term, rad; 0 = exact (MODEL §6)", Dim::None,
+             REF(model.diad_smoothing), 0, 1),
+        real("model.continuation",
+             "fraction of each barrier limit beyond which the line-search form is the C² quadratic continuation",
+             Dim::None, REF(model.continuation), 0.5, 1, true),
+        // limits
+        real("limits.alpha_L", "lower length ratio αL: l > αL l0, a > αL² a0, V > αL³ V0", Dim::None,
+             REF(model.alpha_L), -big, big),
+        real("limits.alpha_U", "upper length ratio αU: l < αU l0, a < αU² a0, V < αU³ V0, |δm| < αU", Dim::None,
+             REF(model.alpha_U), -big, big),
+        real("limits.beta_L", "lower area-difference ratio βL: ΔA > βL ΔA0, ΔA′ > βL ΔA0′", Dim::None,
+             REF(model.beta_L), -big, big),
+        real("limits.beta_U", "upper area-difference ratio βU", Dim::None, REF(model.beta_U), -big, big),
+        // moduli
+        real("moduli.ks", "shear modulus (springs)", Dim::Stiffness, REF(model.ks), 0, big),
+        real("moduli.kb", "bending modulus", Dim::Energy, REF(model.kb), 0, big),
+        real("moduli.ka", "local (triangle) area modulus", Dim::Stiffness, REF(model.ka), 0, big),
+        real("moduli.kA", "total area modulus", Dim::Stiffness, REF(model.kA), 0, big),
+        real("moduli.kv", "volume modulus", Dim::Pressure, REF(model.kv), 0, big),
+        real("moduli.kad", "direction-dependent area-difference (DDAD) modulus", Dim::Energy, REF(model.kad), 0, big),
+        real("moduli.kad_prime", "direction-independent area-difference (DIAD) modulus", Dim::Energy,
+             REF(model.kad_prime), 0, big),
+        // targets
+        real("targets.A0", "target total area", Dim::Area, REF(model.A0), -big, big),
+        real("targets.V0", "target volume", Dim::Volume, REF(model.V0), -big, big),
+        real("targets.dA0", "target area difference ΔA0 (DDAD)", Dim::Area, REF(model.dA0), -big, big),
+        real("targets.dA0_prime", "target area difference ΔA0′ (DIAD)", Dim::Area, REF(model.dA0_prime), -big, big),
+        // classic springs
+        real("spring.x0", "classic WLC–POW: l0/lmax", Dim::None, REF(model.wlc_x0), 0, 1, true),
+        integer("spring.q", "classic WLC–POW: exponent of the power-law repulsion", REF(model.pow_q), 1, 8),
+        // solver
+        word("solver.method", "minimiser (lbfgs: preconditioned L-BFGS) or the damped dynamics (verlet)",
+             REF(solver.method), {"lbfgs", "nlopt", "ipopt", "verlet"}),
+        real("solver.gtol", "stop when the largest gradient component ‖∇U‖∞ is at most this", Dim::Force,
+             REF(solver.gtol), 0, big, true),
+        integer("solver.max_evaluations", "give up (not converged) after this many energy evaluations",
+                REF(solver.max_evaluations), 1, 1000000000),
+        integer("solver.memory", "L-BFGS history length", REF(solver.memory), 1, 100),
+        integer("solver.precondition_every", "iterations between preconditioner rebuilds",
+                REF(solver.precondition_every), 1, 100000),
+        boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
+                REF(solver.constrain_delta_a)),
+        real("dynamics.dt", "verlet time step", Dim::Time, REF(solver.dt), 0, big, true),
+        real("dynamics.mass", "verlet particle mass", Dim::Mass, REF(solver.mass), 0, big, true),
+        real("dynamics.damping", "verlet drag coefficient μ (MODEL §7)", Dim::Damping, REF(solver.damping), 0, big),
+        real("dynamics.t_max", "verlet: give up after this much time", Dim::Time, REF(solver.t_max), 0, big, true),
+        word("output.dir", "run folder; empty: out/<name> under the current directory", REF(output_dir), {}),
+    };
+    for (energy::Property p : energy::kAllProperties) {
+      const std::string k(energy::property_key(p));
+      v.push_back(word("terms." + k, "on (model.form), off, classic or nonlinear",
+                       [p](Scene& s) -> auto& { return s.terms[static_cast<int>(p)]; },
+                       {"on", "off", "classic", "nonlinear"}));
+    }
+    return v;
+  }();
+  return entries;
+}
+#undef REF
+
+const toml::node* find(const toml::table& t, const std::string& dotted) {
+  return t.at_path(dotted).node();
+}
+
+// Applies "a.b=value" onto the table; the value is TOML, or a bare word taken as a string.
+void apply_override(toml::table& t, const std::string& kv, Context& c) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + kv + ": expected KEY=VALUE");
+  const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("v", value);
+  }
+  toml::table* cur = &t;
+  std::size_t start = 0;
+  for (std::size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1) {
+    const std::string part = key.substr(start, dot - start);
+    if (!cur->contains(part)) cur->insert_or_assign(part, toml::table{});
+    cur = (*cur)[part].as_table();
+    if (!cur) throw InputError("--set " + kv + ": '" + part + "' is not a table");
+  }
+  cur->insert_or_assign(key.substr(start), *parsed.get("v"));
+  c.overridden.insert(key);
+}
+
+void check_unknown(const toml::table& t, const std::string& prefix, const std::set<std::string>& known,
+                   const std::set<std::string>& sections, const Context& c) {
+  for (auto&& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (v.is_table() && sections.count(key)) {
+      check_unknown(*v.as_table(), key, known, sections, c);
+      continue;
+    }
+    if (!known.count(key)) {
+      std::string hint;
+      for (const auto& kk : known)
+        if (kk.size() > key.size() / 2 && (kk.find(std::string(k.str())) != std::string::npos)) hint = kk;
+      c.fail(key, &v, "unknown key" + (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
+    }
+  }
+}
+
+Scene read_table(toml::table& t, Context& c) {
+  Scene s;
+  s.source = c.file;
+  if (const toml::node* u = find(t, "units")) {
+    auto v = u->value_exact<std::string>();
+    if (!v || (*v != "simulation" && *v != "SI")) c.fail("units", u, "must be \"simulation\" or \"SI\"");
+    c.si = *v == "SI";
+  }
+  std::set<std::string> known, sections;
+  for (const Entry& e : schema()) {
+    known.insert(e.key);
+    if (auto dot = e.key.rfind('.'); dot != std::string::npos) sections.insert(e.key.substr(0, dot));
+  }
+  check_unknown(t, "", known, sections, c);
+  for (const Entry& e : schema())
+    if (const toml::node* n = find(t, e.key)) e.read(s, *n, c);
+  for (energy::Property p : energy::kAllProperties) {
+    const std::string& w = s.terms[static_cast<int>(p)];
+    s.model.form[static_cast<int>(p)] = w == "off"         ? energy::TermForm::Off
+                                        : w == "classic"   ? energy::TermForm::Classic
+                                        : w == "nonlinear" ? energy::TermForm::Nonlinear
+                                        : s.form == "classic" ? energy::TermForm::Classic
+                                                              : energy::TermForm::Nonlinear;
+  }
+  for (const energy::ParamIssue& issue : energy::validate(s.model)) c.fail(issue.key, find(t, issue.key), issue.message);
+  if (s.mesh.source == "file" && s.mesh.file.empty()) c.fail("mesh.file", find(t, "mesh.source"), "mesh.source = \"file\" needs mesh.file");
+  if (s.start.shape == "file" && s.start.file.empty()) c.fail("start.file", find(t, "start.shape"), "start.shape = \"file\" needs start.file");
+  // Paths in the file are relative to the file.
+  const auto slash = c.file.rfind('/');
+  const std::string dir = slash == std::string::npos ? "" : c.file.substr(0, slash + 1);
+  auto rel = [&](std::string& p, const char* key) {
+    if (!p.empty() && p[0] != '/' && !c.overridden.count(key)) p = dir + p;
+  };
+  rel(s.mesh.file, "mesh.file");
+  rel(s.start.file, "start.file");
+  return s;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(located(path, static_cast<long>(e.source().begin.line), std::string(e.description())));
+  }
+  Context c;
+  c.file = path;
+  for (const auto& kv : overrides) apply_override(t, kv, c);
+  return read_table(t, c);
+}
+
+Scene default_scene(const std::vector<std::string>& overrides) {
+  toml::table t;
+  Context c;
+  c.file = "<defaults>";
+  for (const auto& kv : overrides) apply_override(t, kv, c);
+  return read_table(t, c);
+}
+
+std::string to_toml(const Scene& s, bool with_docs) {
+  std::ostringstream out;
+  out << "# rbcshape " << kVersion << " (" << kGitDescribe << ")\n";
+  out << (with_docs ? "# Default scene: the paper's default parameter set (Table III bold values, MODEL §1.1).\n"
+                      "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"
+                    : "# Resolved scene, every value in simulation units (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).\n");
+  std::string section;
+  for (const Entry& e : schema()) {
+    const auto dot = e.key.rfind('.');
+    const std::string sec = dot == std::string::npos ? "" : e.key.substr(0, dot);
+    if (sec != section) {
+      out << "\n[" << sec << "]\n";
+      section = sec;
+    }
+    if (with_docs) {
+      const DimInfo d = dim_info(e.dim);
+      out << "# " << e.doc;
+      if (e.dim != Dim::None) out << " [" << d.sim << "; SI: " << d.si << "]";
+      if (!e.range.empty()) out << "  range " << e.range;
+      out << "\n";
+    }
+    const std::string key = dot == std::string::npos ? e.key : e.key.substr(dot + 1);
+    out << key << " = " << (e.key == "units" ? std::string("\"simulation\"") : e.show(s)) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace rbc::config

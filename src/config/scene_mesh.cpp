@@ -1,0 +1,66 @@
+#include "config/scene_mesh.h"
+
+#include <cmath>
+
+#include "geometry/measures.h"
+#include "mesh/cgal_tools.h"
+#include "mesh/mesh_io.h"
+#include "util/error.h"
+
+namespace rbc::config {
+namespace {
+
+mesh::Surface reference_surface(const Scene& s, const std::string& mesh_override) {
+  if (!mesh_override.empty()) return mesh::read_mesh(mesh_override);
+  const MeshSpec& m = s.mesh;
+  if (m.source == "file") return mesh::read_mesh(m.file);
+  if (m.source == "sphere") return mesh::ellipsoid(m.level, m.radius, m.radius, m.radius);
+  if (m.source == "ellipsoid") return mesh::ellipsoid(m.level, m.axes[0], m.axes[1], m.axes[2]);
+  return mesh::stress_free_spheroid(m.level, m.area, m.reduced_volume);
+}
+
+// Radial projection about the centroid onto the sphere of the same mesh area.
+std::vector<double> sphere_start(const mesh::Surface& ref) {
+  std::vector<double> x = ref.x;
+  const int nv = ref.mesh.num_vertices();
+  double c[3] = {0, 0, 0};
+  for (int i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) c[k] += x[3 * i + k] / nv;
+  for (int i = 0; i < nv; ++i) {
+    double* p = &x[3 * i];
+    const double r = std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2));
+    for (int k = 0; k < 3; ++k) p[k] = c[k] + (p[k] - c[k]) / r;
+  }
+  mesh::rescale_to_area(ref.mesh, x, geometry::total_area(ref.mesh, ref.x));
+  return x;
+}
+
+}  // namespace
+
+SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
+  mesh::Surface ref = reference_surface(s, mesh_override);
+  if (s.mesh.remesh_vertices > 0) {
+    const double A = geometry::total_area(ref.mesh, ref.x);
+    ref = mesh::remesh_isotropic(ref, mesh::edge_length_for_vertices(A, s.mesh.remesh_vertices));
+    if (const int n = mesh::count_self_intersections(ref.mesh, ref.x))
+      throw InputError(s.source + ": key 'mesh.remesh_vertices': remeshing produced " + std::to_string(n) +
+                       " self-intersecting face pairs; choose another vertex count");
+  }
+  mesh::check_geometry(ref.mesh, ref.x, "reference mesh");
+  std::vector<double> start;
+  if (s.start.shape == "sphere") {
+    start = sphere_start(ref);
+  } else if (s.start.shape == "file") {
+    mesh::Surface f = mesh::read_mesh(s.start.file);
+    if (f.mesh.faces() != ref.mesh.faces())
+      throw InputError(located(s.start.file, 0, "start mesh must have the reference mesh's vertices and faces"));
+    start = std::move(f.x);
+  } else {
+    start = ref.x;
+  }
+  if (s.start.perturb > 0) mesh::perturb(start, s.start.perturb, static_cast<std::uint64_t>(s.start.seed));
+  mesh::check_geometry(ref.mesh, start, "start mesh");
+  return {std::move(ref), std::move(start)};
+}
+
+}  // namespace rbc::config

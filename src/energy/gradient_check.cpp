@@ -1,0 +1,89 @@
+#include "energy/gradient_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace rbc::energy {
+
+GradientCheck check_gradient(Model& model, std::span<const double> x0, int term, int directions, std::uint64_t seed) {
+  const std::size_t n = x0.size();
+  GradientCheck out;
+  out.term = model.terms().at(term)->name();
+  std::vector<double> g(n), x(n);
+  const Evaluation e0 = model.evaluate(x0, g, term);
+  out.energy = e0.total;
+  if (!e0.feasible) {
+    out.fd_rel_error = out.taylor_slope = NAN;
+    return out;
+  }
+
+  // Step scale: mean edge length; kink guard: a step must not move any θ through 0.
+  const geometry::Geometry& geo = model.geometry();
+  double lbar = 0, min_abs_theta = INFINITY, min_height = INFINITY;
+  for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += geo.length(j) / model.mesh().num_edges();
+  geometry::Geometry full(model.mesh());
+  full.update(x0, geometry::kAngles);
+  for (int j = 0; j < model.mesh().num_edges(); ++j) {
+    min_abs_theta = std::min(min_abs_theta, std::abs(full.angle(j)));
+    min_height = std::min(min_height, 2 * std::min(full.area(model.mesh().edges()[j].fa),
+                                                   full.area(model.mesh().edges()[j].fb)) / full.length(j));
+  }
+  // |dθ/dh| ≤ 4·‖d‖∞·√3 / min wing height for ‖d‖∞ = 1.
+  const double kink = model.terms()[term]->kinked() ? 0.25 * min_abs_theta * min_height / (4 * std::sqrt(3.0)) : INFINITY;
+  const double h_fd = std::min(1e-3 * lbar, kink);
+  out.fd_step = h_fd;
+
+  auto energy_at = [&](const std::vector<double>& d, double h) {
+    for (std::size_t i = 0; i < n; ++i) x[i] = x0[i] + h * d[i];
+    return model.evaluate(x, {}, term).total;
+  };
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> d(n), best_d;
+  for (int k = 0; k < directions; ++k) {
+    for (double& v : d) v = u(rng);
+    double gd = 0;
+    for (std::size_t i = 0; i < n; ++i) gd += g[i] * d[i];
+    const double fd = (-energy_at(d, 2 * h_fd) + 8 * energy_at(d, h_fd) - 8 * energy_at(d, -h_fd) +
+                       energy_at(d, -2 * h_fd)) / (12 * h_fd);
+    const double rel = std::abs(fd - gd) / std::max(std::abs(gd), 1e-300);
+    out.fd_rel_error = std::max(out.fd_rel_error, rel);
+    if (std::abs(gd) >= std::abs(out.directional)) out.directional = gd, best_d = d;
+  }
+
+  // Taylor test along the direction of largest g·d: halve h until the remainder nears round-off.
+  // For a kinked term, steps below every kink are too small to see the quadratic remainder above
+  // round-off, so the direction is zeroed on hinges with |θ| < θ_cut and the step bounded by θ_cut.
+  double h_taylor = std::min(0.05 * lbar, kink);
+  if (model.terms()[term]->kinked()) {
+    constexpr double theta_cut = 5e-3;
+    for (int j = 0; j < model.mesh().num_edges(); ++j)
+      if (std::abs(full.angle(j)) < theta_cut) {
+        const mesh::Edge& E = model.mesh().edges()[j];
+        for (int v : {E.v1, E.v2, E.w3, E.w4})
+          for (int k = 0; k < 3; ++k) best_d[3 * v + k] = 0;
+      }
+    h_taylor = std::min(0.05 * lbar, 0.25 * theta_cut * min_height / (4 * std::sqrt(3.0)));
+  }
+  double gd = 0;
+  for (std::size_t i = 0; i < n; ++i) gd += g[i] * best_d[i];
+  const double roundoff = 1e-15 * std::max(std::abs(out.energy), 1.0) * 64;
+  double h = h_taylor;
+  for (int tries = 0; tries < 60 && out.steps.size() < 12; ++tries, h *= 0.5) {
+    const double r = std::abs(energy_at(best_d, h) - out.energy - h * gd);
+    if (!std::isfinite(r)) continue;  // the step left a limit: try a smaller one
+    out.steps.push_back(h);
+    out.remainders.push_back(r);
+    if (r < 1e3 * roundoff) break;
+  }
+  // The slope of the finest halving whose remainders are still well above round-off.
+  out.taylor_slope = NAN;
+  for (std::size_t i = 1; i < out.remainders.size(); ++i) {
+    if (out.remainders[i] < 1e3 * roundoff || out.remainders[i] <= 0) break;
+    out.taylor_slope = std::log2(out.remainders[i - 1] / out.remainders[i]);
+  }
+  return out;
+}
+
+}  // namespace rbc::energy
