@@ -1,1 +1,51 @@
+find_package(GTest 1.12 REQUIRED CONFIG)
+include(GoogleTest)
 
+add_executable(rbc_tests
+  test_barrier.cpp
+  test_laws.cpp
+  test_coefficients.cpp
+  test_mesh.cpp
+  test_mesh_io.cpp
+  test_measures.cpp
+  test_gradients.cpp
+  test_invariance.cpp
+  test_sphere.cpp
+  test_config.cpp
+)
+target_link_libraries(rbc_tests PRIVATE rbc_config GTest::gtest_main rbc_warnings)
+target_compile_definitions(rbc_tests PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(rbc_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+
+# Command-line contract: exit codes and messages of the real executable.
+set(RBC $<TARGET_FILE:rbcshape>)
+function(rbc_cli_test name regex)
+  add_test(NAME cli.${name} COMMAND ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS "cli")
+endfunction()
+# A command that must fail with exit code 2 (bad input) and say why.
+function(rbc_cli_refuses name regex)
+  string(REPLACE ";" "|" cmd "${ARGN}")
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DREGEX=${regex}" -DCODE=2
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
+endfunction()
+
+set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(C ${CMAKE_SOURCE_DIR}/configs)
+rbc_cli_test(table2 "all 21 Table II entries within" ${CMAKE_CURRENT_SOURCE_DIR}/check_table2.sh ${RBC} ${C}/table2.toml)
+rbc_cli_test(energy_default "total +[0-9]" ${RBC} energy ${C}/discocyte.toml)
+rbc_cli_test(check_gradient_default "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3)
+rbc_cli_test(check_gradient_classic "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3 --set model.form=\"classic\")
+rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
+rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
+rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")
+rbc_cli_refuses(alpha_L "bad_alpha_L.toml:3: key 'limits.alpha_L'.*must lie in \\(0, 1\\)" "${RBC}|energy|${D}/bad_alpha_L.toml")
+rbc_cli_refuses(alpha_U "--set limits.alpha_U: key 'limits.alpha_U'.*must be > 1" "${RBC}|energy|${C}/discocyte.toml|--set|limits.alpha_U=0.9")
+rbc_cli_refuses(parse_error "bad_syntax.toml:2" "${RBC}|energy|${D}/bad_syntax.toml")
+rbc_cli_refuses(open_mesh "open.off.*open mesh: boundary edge" "${RBC}|mesh;check|${D}/open.off")
+rbc_cli_refuses(flipped_mesh "flipped.off.*traversed twice in the same direction" "${RBC}|mesh;check|${D}/flipped.off")
+rbc_cli_refuses(nonmanifold_mesh "nonmanifold.off.*non-manifold" "${RBC}|mesh;check|${D}/nonmanifold.off")
+rbc_cli_refuses(nan_mesh "nan.off:4: non-finite vertex coordinate" "${RBC}|mesh;check|${D}/nan.off")
+rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|mesh;check|${D}/degenerate.off")
+rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")

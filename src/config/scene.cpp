@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -365,6 +366,39 @@ void apply_override(toml::table& t, const std::string& kv, Context& c) {
   c.overridden.insert(key);
 }
 
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known key or section closest to a misspelt one (at most 2 edits; ties go to the longer
+// common prefix, so "modul" suggests "moduli", not "model"), or "".
+std::string nearest(const std::string& key, const std::set<std::string>& known, const std::set<std::string>& sections) {
+  auto prefix = [&key](const std::string& k) {
+    std::size_t i = 0;
+    while (i < key.size() && i < k.size() && key[i] == k[i]) ++i;
+    return i;
+  };
+  std::string best;
+  std::size_t best_d = 3;
+  for (const auto* names : {&known, &sections})
+    for (const auto& k : *names) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_d || (d == best_d && !best.empty() && prefix(k) > prefix(best))) best = k, best_d = d;
+    }
+  return best;
+}
+
 void check_unknown(const toml::table& t, const std::string& prefix, const std::set<std::string>& known,
                    const std::set<std::string>& sections, const Context& c) {
   for (auto&& [k, v] : t) {
@@ -374,9 +408,7 @@ void check_unknown(const toml::table& t, const std::string& prefix, const std::s
       continue;
     }
     if (!known.count(key)) {
-      std::string hint;
-      for (const auto& kk : known)
-        if (kk.size() > key.size() / 2 && (kk.find(std::string(k.str())) != std::string::npos)) hint = kk;
+      const std::string hint = nearest(key, known, sections);
       c.fail(key, &v, "unknown key" + (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
     }
   }

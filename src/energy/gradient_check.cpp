@@ -18,20 +18,33 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
     return out;
   }
 
-  // Step scale: mean edge length; kink guard: a step must not move any θ through 0.
+  // Step scale: the mean edge length.
   const geometry::Geometry& geo = model.geometry();
-  double lbar = 0, min_abs_theta = INFINITY, min_height = INFINITY;
+  double lbar = 0, min_height = INFINITY;
   for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += geo.length(j) / model.mesh().num_edges();
   geometry::Geometry full(model.mesh());
   full.update(x0, geometry::kAngles);
   for (int j = 0; j < model.mesh().num_edges(); ++j) {
-    min_abs_theta = std::min(min_abs_theta, std::abs(full.angle(j)));
     min_height = std::min(min_height, 2 * std::min(full.area(model.mesh().edges()[j].fa),
                                                    full.area(model.mesh().edges()[j].fb)) / full.length(j));
   }
-  // |dθ/dh| ≤ 4·‖d‖∞·√3 / min wing height for ‖d‖∞ = 1.
-  const double kink = model.terms()[term]->kinked() ? 0.25 * min_abs_theta * min_height / (4 * std::sqrt(3.0)) : INFINITY;
-  const double h_fd = std::min(1e-3 * lbar, kink);
+  // A kinked term (DIAD) is smooth only on the scale of its kink width ϵ (exact |θ|: not at all at
+  // θ = 0). So its directions are zeroed on the hinges with |θ| < θ_cut, and steps are bounded so
+  // that no other θ moves by more than a quarter of max(θ_cut, ϵ): |dθ/dh| ≤ 4√3 / (min wing height)
+  // for ‖d‖∞ = 1. The smoothed variant (ϵ > 0) is checked everywhere with its own, smaller θ_cut.
+  const double width = model.terms()[term]->kink_width();
+  const bool kinked = width >= 0;
+  const double theta_cut = kinked ? std::max(5e-3, 5 * width) : 0;
+  std::vector<char> masked(n, 0);
+  if (kinked)
+    for (int j = 0; j < model.mesh().num_edges(); ++j)
+      if (std::abs(full.angle(j)) < theta_cut) {
+        const mesh::Edge& E = model.mesh().edges()[j];
+        for (int v : {E.v1, E.v2, E.w3, E.w4})
+          for (int k = 0; k < 3; ++k) masked[3 * v + k] = 1;
+      }
+  const double step_bound = kinked ? 0.25 * std::max(theta_cut, width) * min_height / (4 * std::sqrt(3.0)) : INFINITY;
+  const double h_fd = std::min(2e-4 * lbar, step_bound);  // 5-point truncation ~h⁴ stays below 1e-8
   out.fd_step = h_fd;
 
   auto energy_at = [&](const std::vector<double>& d, double h) {
@@ -42,7 +55,7 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> d(n), best_d;
   for (int k = 0; k < directions; ++k) {
-    for (double& v : d) v = u(rng);
+    for (std::size_t i = 0; i < n; ++i) d[i] = masked[i] ? 0.0 : u(rng);
     double gd = 0;
     for (std::size_t i = 0; i < n; ++i) gd += g[i] * d[i];
     const double fd = (-energy_at(d, 2 * h_fd) + 8 * energy_at(d, h_fd) - 8 * energy_at(d, -h_fd) +
@@ -53,19 +66,7 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
   }
 
   // Taylor test along the direction of largest g·d: halve h until the remainder nears round-off.
-  // For a kinked term, steps below every kink are too small to see the quadratic remainder above
-  // round-off, so the direction is zeroed on hinges with |θ| < θ_cut and the step bounded by θ_cut.
-  double h_taylor = std::min(0.05 * lbar, kink);
-  if (model.terms()[term]->kinked()) {
-    constexpr double theta_cut = 5e-3;
-    for (int j = 0; j < model.mesh().num_edges(); ++j)
-      if (std::abs(full.angle(j)) < theta_cut) {
-        const mesh::Edge& E = model.mesh().edges()[j];
-        for (int v : {E.v1, E.v2, E.w3, E.w4})
-          for (int k = 0; k < 3; ++k) best_d[3 * v + k] = 0;
-      }
-    h_taylor = std::min(0.05 * lbar, 0.25 * theta_cut * min_height / (4 * std::sqrt(3.0)));
-  }
+  const double h_taylor = std::min(0.05 * lbar, step_bound);
   double gd = 0;
   for (std::size_t i = 0; i < n; ++i) gd += g[i] * best_d[i];
   const double roundoff = 1e-15 * std::max(std::abs(out.energy), 1.0) * 64;

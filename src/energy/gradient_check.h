@@ -22,7 +22,8 @@ struct GradientCheck {
 
 /// Checks term `term` (index into model.terms()) at x along `directions` random unit-∞-norm
 /// directions. Steps scale with the mean edge length and stay below the distance to the
-/// nearest |θ| kink for a kinked term (DIAD with ϵ = 0), so it is checked where it is differentiable.
+/// nearest |θ| kink (DIAD: within its smoothing width ϵ, or below every kink for ϵ = 0), so the
+/// term is checked where it is smooth on the scale of the step.
 GradientCheck check_gradient(Model& model, std::span<const double> x, int term, int directions = 3,
                              std::uint64_t seed = 12345);
 

@@ -90,9 +90,9 @@ class GlobalTerm final : public Term {
   LimitUsage limit_usage(const Geometry& g) const override {
     return {usage(delta(g), law_lower(law_), law_upper(law_)), -1};
   }
-  bool kinked() const override {
-    if constexpr (requires { measure_.eps; }) return measure_.eps == 0;
-    return false;
+  double kink_width() const override {
+    if constexpr (requires { measure_.eps; }) return measure_.eps;
+    return -1;
   }
 
  private:

@@ -35,8 +35,9 @@ class Term {
   /// If an element is outside its limits (pure law), returns +inf and fills *violation.
   virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
   virtual LimitUsage limit_usage(const Geometry& g) const = 0;
-  /// True if U is not differentiable where some θ_j = 0 (the exact |θ| of the DIAD term).
-  virtual bool kinked() const { return false; }
+  /// Width in θ of the term's |θ| kink at θ_j = 0 (DIAD: the smoothing ϵ, 0 for the exact |θ|);
+  /// negative for terms smooth in θ. Finite-difference steps must stay well inside it.
+  virtual double kink_width() const { return -1; }
 };
 
 /// Builds the term of one property in the form the parameters ask for; nullptr if it is off.

@@ -271,13 +271,14 @@ std::string fmt_double(double v) {
 }  // namespace
 
 Surface read_mesh(const std::string& path) {
+  const std::string e = extension(path);
+  if (e != "off" && e != "obj" && e != "ply")
+    throw InputError(located(path, 0, "unknown mesh format '." + e + "' (use .off, .ply or .obj)"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(located(path, 0, "cannot open mesh file"));
-  const std::string e = extension(path);
   if (e == "off") return read_off(path, in);
   if (e == "obj") return read_obj(path, in);
-  if (e == "ply") return read_ply(path, in);
-  throw InputError(located(path, 0, "unknown mesh format '." + e + "' (use .off, .ply or .obj)"));
+  return read_ply(path, in);
 }
 
 void write_mesh(const std::string& path, const TriMesh& mesh, const std::vector<double>& x) {

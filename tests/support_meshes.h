@@ -1,0 +1,25 @@
+#pragma once
+// Test meshes and models built in code (no files): perturbed stress-free spheroids.
+#include "energy/model.h"
+#include "mesh/shapes.h"
+
+namespace rbc::test {
+
+/// SFS of MODEL §2 at `level`, plus a perturbed copy (uniform noise of `noise` µm, fixed seed).
+struct PerturbedSfs {
+  mesh::Surface sfs;
+  std::vector<double> x;
+  PerturbedSfs(int level, double noise, std::uint64_t seed = 42) : sfs(mesh::stress_free_spheroid(level, 140, 0.94)) {
+    x = sfs.x;
+    mesh::perturb(x, noise, seed);
+  }
+};
+
+inline energy::ModelParams all_terms(energy::TermForm form, int n = 2) {
+  energy::ModelParams p;
+  p.form.fill(form);
+  p.n = n;
+  return p;
+}
+
+}  // namespace rbc::test

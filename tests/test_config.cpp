@@ -1,0 +1,124 @@
+// Scene files: defaults, units, overrides, and errors that name file, line and key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "config/scene.h"
+#include "config/scene_mesh.h"
+#include "util/error.h"
+
+using namespace rbc;
+
+namespace {
+
+std::string write_scene(const std::string& name, const std::string& text) {
+  const std::string p = ::testing::TempDir() + "rbc_" + name + ".toml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  const std::string p = write_scene("refused", text);
+  try {
+    config::load_scene(p, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreTheTableIIIBoldValues) {
+  const auto s = config::default_scene();
+  EXPECT_EQ(s.model.ks, 600);
+  EXPECT_EQ(s.model.kb, 48);
+  EXPECT_EQ(s.model.ka, 2.4e4);
+  EXPECT_EQ(s.model.kad, 180);
+  EXPECT_EQ(s.model.kad_prime, 180);
+  EXPECT_EQ(s.model.alpha_L, 0.2);
+  EXPECT_EQ(s.model.beta_U, 15);
+  EXPECT_EQ(s.model.n, 2);
+  EXPECT_EQ(s.model.V0, 93.48);
+  EXPECT_EQ(s.model.dA0_prime, 0.259);
+  for (auto f : s.model.form) EXPECT_EQ(f, energy::TermForm::Nonlinear);
+}
+
+TEST(Config, DiscocyteSceneIsThePaperDefaultSet) {
+  const auto file = config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/discocyte.toml");
+  auto def = config::default_scene();
+  def.name = file.name;
+  // Every resolved value of the scene file equals the built-in default.
+  EXPECT_EQ(config::to_toml(file, false), config::to_toml(def, false));
+}
+
+TEST(Config, SIUnitsAreConvertedAndRecorded) {
+  const auto s = config::load_scene(write_scene("si", "units = \"SI\"\n[moduli]\nks = 2.5e-6\nkv = 100.0\n"
+                                                      "[targets]\nA0 = 140e-12\ndA0 = 0.17e-12\n"));
+  EXPECT_NEAR(s.model.ks, 603.573153, 1e-5);
+  EXPECT_NEAR(s.model.kv, 100.0 / 4.142e-3, 1e-6);
+  EXPECT_NEAR(s.model.A0, 140, 1e-9);
+  EXPECT_NEAR(s.model.dA0, 0.17, 1e-12);
+  EXPECT_NE(config::to_toml(s, false).find("ks = 603.57"), std::string::npos);
+}
+
+TEST(Config, OverridesApplyOnTopAndAreNamedInErrors) {
+  const std::string p = write_scene("ov", "[mesh]\nlevel = 3\n");
+  const auto s = config::load_scene(p, {"mesh.level=5", "model.bending_scale=pi", "terms.diad=off"});
+  EXPECT_EQ(s.mesh.level, 5);
+  EXPECT_EQ(s.model.bending_scale, energy::BendingScale::Pi);
+  EXPECT_EQ(s.model.form_of(energy::Property::Diad), energy::TermForm::Off);
+  EXPECT_NE(refusal("", {"moduli.kb=-1"}).find("--set moduli.kb: key 'moduli.kb'"), std::string::npos);
+}
+
+TEST(Config, ResolvedTomlReadsBackToTheSameScene) {
+  const auto s = config::default_scene({"mesh.level=3", "model.n=3", "moduli.ks=1234.5"});
+  const auto back = config::load_scene(write_scene("back", config::to_toml(s, false)));
+  EXPECT_EQ(config::to_toml(back, false), config::to_toml(s, false));
+}
+
+struct Refusal {
+  std::string text, needle;
+};
+
+class ConfigRefuses : public ::testing::TestWithParam<Refusal> {};
+
+TEST_P(ConfigRefuses, WithFileLineAndKey) {
+  const std::string msg = refusal(GetParam().text);
+  EXPECT_NE(msg.find(GetParam().needle), std::string::npos) << "message: " << msg;
+  EXPECT_NE(msg.find("rbc_refused.toml"), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadScenes, ConfigRefuses,
+    ::testing::Values(
+        Refusal{"[moduli]\nks = 600\nkss = 1\n", ":3: key 'moduli.kss': unknown key"},
+        Refusal{"[modul]\nks = 600\n", ":1: key 'modul': unknown key (did you mean 'moduli'?)"},
+        Refusal{"[moduli]\nkb = \"48\"\n", ":2: key 'moduli.kb': expected a number, got a string"},
+        Refusal{"[mesh]\nlevel = 2.5\n", ":2: key 'mesh.level': expected an integer"},
+        Refusal{"[mesh]\nlevel = 9\n", "key 'mesh.level': value 9 outside [1, 7]"},
+        Refusal{"[limits]\nalpha_L = 1.0\n", ":2: key 'limits.alpha_L': alpha_L = 1.0"},
+        Refusal{"[limits]\nalpha_U = 1.0\n", ":2: key 'limits.alpha_U'"},
+        Refusal{"[limits]\nbeta_L = 1.2\n", ":2: key 'limits.beta_L'"},
+        Refusal{"[limits]\nbeta_U = 0.5\n", ":2: key 'limits.beta_U'"},
+        Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
+        Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
+        Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
+        Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
+        Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
+        Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},
+        Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
+        Refusal{"[moduli\nks = 1\n", ":1"},
+        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}));
+
+TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
+  // ΔA0 = 0 is meaningful for the quadratic (classic) ADE term; only the barrier needs ΔA0 > 0.
+  EXPECT_EQ(refusal("[model]\nform = \"classic\"\n[targets]\ndA0 = 0.0\n"), "");
+}
+
+TEST(SceneMeshes, StartShapesShareTheReferenceConnectivity) {
+  auto s = config::default_scene({"mesh.level=3", "start.shape=sphere", "start.perturb=0.001"});
+  const auto m = config::build_meshes(s);
+  EXPECT_EQ(m.start.size(), m.reference.x.size());
+  EXPECT_NE(m.start, m.reference.x);
+}
+
+}  // namespace

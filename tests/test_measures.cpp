@@ -1,0 +1,59 @@
+// Shape diagnostics (MODEL §3, §9): asphericity, diameter, thicknesses, averages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry/measures.h"
+#include "mesh/shapes.h"
+
+using namespace rbc;
+
+namespace {
+
+geometry::ShapeMeasures measure(const mesh::Surface& s) {
+  geometry::Geometry g(s.mesh);
+  g.update(s.x, geometry::kAngles | geometry::kVolume);
+  return geometry::measure_shape(g, 0.002, 0);
+}
+
+TEST(Measures, SphereIsRoundAndHasReducedVolumeOne) {
+  const auto m = measure(mesh::ellipsoid(5, 2, 2, 2));
+  EXPECT_NEAR(m.asphericity_gyration, 0, 1e-6);
+  EXPECT_NEAR(m.reduced_volume, 1, 1e-3);
+  EXPECT_NEAR(m.diameter, 4, 1e-9);
+  EXPECT_NEAR(m.h_max, 4, 1e-3);
+  EXPECT_NEAR(m.mean_curvature, 1.0, 1e-3);  // m = 2/R
+}
+
+TEST(Measures, StressFreeSpheroidMatchesModel) {
+  const auto m = measure(mesh::stress_free_spheroid(4, 140, 0.94));
+  EXPECT_NEAR(m.asphericity_gyration, 0.0647, 1e-4);  // MODEL §9
+  EXPECT_NEAR(m.asphericity_inertia, m.asphericity_gyration / 4, 1e-12);
+  EXPECT_NEAR(m.reduced_volume, 0.9397, 1e-4);
+  EXPECT_NEAR(m.diameter, 2 * 3.822692 * 1.000598, 1e-4);
+  EXPECT_NEAR(m.h_max, 2 * 2.392029 * 1.000598, 1e-3);
+  EXPECT_NEAR(m.h_min, m.h_max, 1e-9);  // convex: no dimple
+  EXPECT_NEAR(m.mean_length, 0.2559, 1e-4);
+  EXPECT_NEAR(m.mean_area, 140.0 / 5120, 1e-12);
+}
+
+// Evans–Fung biconcave disc: z(ρ) = ±(R/2) √(1 − r²)(c0 + c2 r² + c4 r⁴), r = ρ/R.
+TEST(Measures, BiconcaveDiscHasKnownDiameterAndThicknesses) {
+  const double R = 3.91, c0 = 0.207, c2 = 2.003, c4 = -1.123;
+  auto s = mesh::unit_icosphere(6);
+  for (std::size_t i = 0; i < s.x.size(); i += 3) {
+    const double r = std::hypot(s.x[i], s.x[i + 1]), z = s.x[i + 2];
+    s.x[i] *= R, s.x[i + 1] *= R;
+    s.x[i + 2] = (z >= 0 ? 1 : -1) * 0.5 * R * std::abs(z) * (c0 + c2 * r * r + c4 * r * r * r * r);
+  }
+  double hmax = 0;
+  for (double r = 0; r < 1; r += 1e-4)
+    hmax = std::max(hmax, R * std::sqrt(1 - r * r) * (c0 + c2 * r * r + c4 * r * r * r * r));
+  const auto m = measure(s);
+  EXPECT_NEAR(m.diameter, 2 * R, 1e-9);
+  EXPECT_NEAR(m.h_min, R * c0, 0.01 * R * c0);  // centre thickness
+  EXPECT_NEAR(m.h_max, hmax, 0.01 * hmax);
+  EXPECT_GT(m.asphericity_gyration, 0.1);
+}
+
+}  // namespace
