@@ -2,8 +2,10 @@
 # Compares `rbcshape coefficients --json` on the Table II parameter set with the values printed in
 # the paper's Table II (J). Independent reason: these numbers are the paper's, typed in by hand.
 set -eu
-"$1" coefficients "$2" --json > "${TMPDIR:-/tmp}/rbc_table2.json"
-/usr/bin/python3 - "${TMPDIR:-/tmp}/rbc_table2.json" <<'PY'
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+"$1" coefficients "$2" --json > "$out"
+/usr/bin/python3 - "$out" <<'PY'
 import json, sys
 paper = {  # Table II of [T], n = 1, 2, 3, in J
     "spring": [1.9840e-19, 1.0821e-19, 0.5902e-19],

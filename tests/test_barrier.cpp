@@ -53,8 +53,13 @@ TEST_P(BarrierAllLimits, ForceAndStiffnessAreTheDerivatives) {
   EXPECT_NEAR(B.stiffness(0) / std::pow(B.ratio(), n), 1.0, 1e-14);
 }
 
+std::string limit_set_name(const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
+  static const char* names[] = {"spring", "bending", "area", "volume", "ddad", "diad"};
+  return std::string(names[std::get<0>(info.param)]) + "_n" + std::to_string(std::get<1>(info.param));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllSetsAllN, BarrierAllLimits,
-                         ::testing::Combine(::testing::Range(0, 6), ::testing::Range(1, 5)));
+                         ::testing::Combine(::testing::Range(0, 6), ::testing::Range(1, 5)), limit_set_name);
 
 TEST(Barrier, PureLawIsInfiniteOutsideItsLimitsNeverNaN) {
   const BarrierLaw law(2.0, -0.8, 1.5, 2, /*continued=*/false);

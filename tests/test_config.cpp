@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <unistd.h>
 
 #include "config/scene.h"
 #include "config/scene_mesh.h"
@@ -12,7 +13,8 @@ using namespace rbc;
 namespace {
 
 std::string write_scene(const std::string& name, const std::string& text) {
-  const std::string p = ::testing::TempDir() + "rbc_" + name + ".toml";
+  // Per process: ctest runs each case in its own process, in parallel.
+  const std::string p = ::testing::TempDir() + "rbc_" + name + "_" + std::to_string(::getpid()) + ".toml";
   std::ofstream(p) << text;
   return p;
 }
@@ -84,7 +86,7 @@ class ConfigRefuses : public ::testing::TestWithParam<Refusal> {};
 TEST_P(ConfigRefuses, WithFileLineAndKey) {
   const std::string msg = refusal(GetParam().text);
   EXPECT_NE(msg.find(GetParam().needle), std::string::npos) << "message: " << msg;
-  EXPECT_NE(msg.find("rbc_refused.toml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("rbc_refused_"), std::string::npos) << msg;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -107,7 +109,8 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},
         Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
         Refusal{"[moduli\nks = 1\n", ":1"},
-        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}));
+        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
 
 TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
   // ΔA0 = 0 is meaningful for the quadratic (classic) ADE term; only the barrier needs ΔA0 > 0.

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <unistd.h>
 
 #include "mesh/mesh_io.h"
 #include "util/error.h"
@@ -11,7 +12,8 @@ using namespace rbc;
 
 namespace {
 
-std::string temp(const std::string& name) { return ::testing::TempDir() + "rbc_" + name; }
+// Per process: ctest runs each case in its own process, in parallel.
+std::string temp(const std::string& name) { return ::testing::TempDir() + std::to_string(::getpid()) + "_rbc_" + name; }
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
