@@ -46,7 +46,7 @@ bool report(const mesh::Surface& s) {
   std::printf("self-intersecting face pairs: %d\n", crossings);
   std::printf("edge length %.6g .. %.6g, triangle area %.6g .. %.6g, smallest angle %.2f°\n", lmin, lmax, amin, amax,
               min_angle);
-  std::printf("A = %.6f µm², V = %.6f µm³, v = %.6f, ΔA = ΔA(D0 = 2 nm) = %.6f µm²\n", m.area, m.volume,
+  std::printf("A = %.6f µm², V = %.6f µm³, v = %.6f, ΔA (D0 = 2 nm) = %.6f µm²\n", m.area, m.volume,
               m.reduced_volume, m.delta_a);
   return crossings == 0 && s.mesh.euler_characteristic() == 2;
 }

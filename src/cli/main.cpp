@@ -9,9 +9,8 @@
 
 namespace {
 
-void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool scene_required) {
-  auto* opt = cmd->add_option("scene", a.scene, "scene file (TOML)");
-  if (scene_required) opt->required();
+void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a) {
+  cmd->add_option("scene", a.scene, "scene file (TOML); omitted: the built-in defaults (rbcshape config --defaults)");
   cmd->add_option("--set", a.overrides, "override a config key, e.g. --set mesh.level=5 (repeatable)");
   cmd->add_option("--mesh", a.mesh, "use this mesh file (.off/.ply/.obj) as the reference and start mesh");
   cmd->add_flag("--json", a.json, "machine-readable output");
@@ -27,22 +26,26 @@ int main(int argc, char** argv) {
 
   SceneArgs coef, en, grad, cfg;
   auto* c_coef = app.add_subcommand("coefficients", "print Table II (K, limits, k̂ for n̂ = 1..3) for a parameter set");
-  add_scene_options(c_coef, coef, false);
+  add_scene_options(c_coef, coef);
+  
 
   bool continued = false;
   auto* c_en = app.add_subcommand("energy", "per-term energies, gradient norms and all measures of a scene's mesh");
-  add_scene_options(c_en, en, true);
+  add_scene_options(c_en, en);
+  
   c_en->add_flag("--continued", continued, "use the continued (line-search) laws instead of the pure barrier laws");
 
   double perturb = 0.01, tolerance = 1e-6;
   auto* c_grad = app.add_subcommand("check-gradient", "finite-difference and Taylor check of every active term");
-  add_scene_options(c_grad, grad, true);
+  add_scene_options(c_grad, grad);
+  
   c_grad->add_option("--perturb", perturb, "random displacement (µm) added to the mesh first")->capture_default_str();
   c_grad->add_option("--tolerance", tolerance, "largest accepted FD relative error")->capture_default_str();
 
   bool defaults = false;
   auto* c_cfg = app.add_subcommand("config", "print a scene resolved into simulation units, or the commented defaults");
-  add_scene_options(c_cfg, cfg, false);
+  add_scene_options(c_cfg, cfg);
+  
   c_cfg->add_flag("--defaults", defaults, "print the commented default scene");
 
   MeshArgs ma;
@@ -68,7 +71,12 @@ int main(int argc, char** argv) {
   m_cnv->add_option("input", ma.input)->required();
   m_cnv->add_option("output", ma.output)->required();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the usage error
+    return code == 0 ? kOk : kBadInput;
+  }
   try {
     if (c_coef->parsed()) return coefficients(coef);
     if (c_en->parsed()) return energy(en, continued);
