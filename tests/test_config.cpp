@@ -110,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
         Refusal{"[moduli\nks = 1\n", ":1"},
         Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
-    [](const auto& info) { return "case" + std::to_string(info.index); });
+    [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
   // ΔA0 = 0 is meaningful for the quadratic (classic) ADE term; only the barrier needs ΔA0 > 0.

@@ -45,8 +45,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{TermForm::Nonlinear, 4, 3}, Case{TermForm::Nonlinear, 1, 4},
                       Case{TermForm::Nonlinear, 2, 4}, Case{TermForm::Nonlinear, 3, 4},
                       Case{TermForm::Nonlinear, 4, 4}),
-    [](const auto& info) {
-      const Case& k = info.param;
+    [](const auto& param_info) {
+      const Case& k = param_info.param;
       return std::string(k.form == TermForm::Classic ? "classic" : "nonlinear") + "_n" + std::to_string(k.n) +
              "_level" + std::to_string(k.level);
     });

@@ -42,7 +42,7 @@ TEST_P(Invariance, EveryTermHasZeroNetForceAndTorqueAndIgnoresRigidMotion) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothForms, Invariance, ::testing::Values(TermForm::Classic, TermForm::Nonlinear),
-                         [](const auto& info) { return info.param == TermForm::Classic ? "classic" : "nonlinear"; });
+                         [](const auto& param_info) { return param_info.param == TermForm::Classic ? "classic" : "nonlinear"; });
 
 // x·∇Q = k Q for a measure homogeneous of degree k in the coordinates.
 template <class Measure>
