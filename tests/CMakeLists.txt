@@ -37,6 +37,10 @@ rbc_cli_test(table2 "all 21 Table II entries within" ${CMAKE_CURRENT_SOURCE_DIR}
 rbc_cli_test(energy_default "total +[0-9]" ${RBC} energy ${C}/discocyte.toml)
 rbc_cli_test(check_gradient_default "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3)
 rbc_cli_test(check_gradient_classic "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3 --set model.form=\"classic\")
+# A start outside a barrier limit: the pure-law energy is infinite and names the element.
+add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
+set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRUE)
+rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
 rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")

@@ -6,6 +6,7 @@
 
 #include "config/scene.h"
 #include "config/scene_mesh.h"
+#include "mesh/mesh_io.h"
 #include "util/error.h"
 
 using namespace rbc;
@@ -122,6 +123,28 @@ TEST(SceneMeshes, StartShapesShareTheReferenceConnectivity) {
   const auto m = config::build_meshes(s);
   EXPECT_EQ(m.start.size(), m.reference.x.size());
   EXPECT_NE(m.start, m.reference.x);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SceneMeshes, RefusesASelfIntersectingStart) {
+  auto s = mesh::ellipsoid(2, 1, 1, 1);
+  int top = 0;
+  for (int i = 0; i < s.mesh.num_vertices(); ++i)
+    if (s.x[3 * i + 2] > s.x[3 * top + 2]) top = i;
+  s.x[3 * top + 2] = -1.5;  // through the south pole
+  const std::string p = ::testing::TempDir() + std::to_string(::getpid()) + "_folded.off";
+  mesh::write_mesh(p, s.mesh, s.x);
+  try {
+    config::build_meshes(config::default_scene({"mesh.source=sphere", "mesh.radius=1.0", "mesh.level=2",
+                                                "start.shape=file", "start.file=\"" + p + "\""}));
+    FAIL() << "accepted a self-intersecting start";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("start mesh: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pass"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

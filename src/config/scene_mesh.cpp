@@ -35,6 +35,12 @@ std::vector<double> sphere_start(const mesh::Surface& ref) {
   return x;
 }
 
+// A membrane that passes through itself has no meaningful volume or area difference.
+void check_embedded(const mesh::TriMesh& m, const std::vector<double>& x, const std::string& what) {
+  if (const int n = mesh::count_self_intersections(m, x))
+    throw InputError(what + ": " + std::to_string(n) + " pairs of faces intersect (the surface passes through itself)");
+}
+
 }  // namespace
 
 SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
@@ -42,11 +48,9 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   if (s.mesh.remesh_vertices > 0) {
     const double A = geometry::total_area(ref.mesh, ref.x);
     ref = mesh::remesh_isotropic(ref, mesh::edge_length_for_vertices(A, s.mesh.remesh_vertices));
-    if (const int n = mesh::count_self_intersections(ref.mesh, ref.x))
-      throw InputError(s.source + ": key 'mesh.remesh_vertices': remeshing produced " + std::to_string(n) +
-                       " self-intersecting face pairs; choose another vertex count");
   }
   mesh::check_geometry(ref.mesh, ref.x, "reference mesh");
+  check_embedded(ref.mesh, ref.x, "reference mesh");
   std::vector<double> start;
   if (s.start.shape == "sphere") {
     start = sphere_start(ref);
@@ -60,6 +64,7 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   }
   if (s.start.perturb > 0) mesh::perturb(start, s.start.perturb, static_cast<std::uint64_t>(s.start.seed));
   mesh::check_geometry(ref.mesh, start, "start mesh");
+  check_embedded(ref.mesh, start, "start mesh");
   return {std::move(ref), std::move(start)};
 }
 

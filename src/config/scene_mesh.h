@@ -13,7 +13,8 @@ struct SceneMeshes {
 };
 
 /// Builds (or reads) the reference mesh and the start; `mesh_override` replaces mesh.file/source.
-/// Validates both (closed, oriented, manifold, non-degenerate, outward). Throws InputError.
+/// Validates both (closed, oriented, manifold, non-degenerate, outward, not self-intersecting).
+/// Throws InputError.
 SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override = "");
 
 }  // namespace rbc::config
