@@ -26,6 +26,12 @@ target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
 add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp)
-target_link_libraries(rbc_app PUBLIC rbc_config PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
+target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
 add_executable(rbcshape cli/main.cpp)
 target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)
+
+# Solvers: one problem (a Model on flat coordinates), several methods.
+find_package(NLopt 2.7 REQUIRED CONFIG)
+add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/lbfgs.cpp solver/verlet.cpp
+            solver/nlopt_lbfgs.cpp solver/solve.cpp util/interrupt.cpp)
+target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt rbc_warnings)

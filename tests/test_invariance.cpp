@@ -51,7 +51,8 @@ double euler_ratio(const Measure& measure, const test::PerturbedSfs& m) {
   g.update(m.x, geometry::kAngles | geometry::kVolume);
   geometry::Adjoint adj;
   adj.reset(m.sfs.mesh);
-  measure.scatter(g, 1.0, adj);
+  energy::AdjointSink sink{adj};
+  measure.chain(g, 1.0, sink);
   std::vector<double> grad(m.x.size(), 0.0);
   g.backprop(adj, grad);
   double xg = 0;

@@ -2,9 +2,12 @@
 // Measures: the dimensionless variation δ of one geometric property, per element or global,
 // and how ∂U/∂δ flows back onto the primitive quantities (l, θ, a, V) of geometry/geometry.h.
 //
-// Element measures: count(), delta(g, e), scatter(g, e, dU/dδ, adj).
-// Global measures:  value(g) = Q, and scatter(g, dU/dQ, adj); the term forms δ = (Q − Q0)/N.
-// The global ones are also what the constrained formulation uses as constraints.
+// Element measures: count(), delta(g, e), chain(g, e, c, sink).
+// Global measures:  value(g) = Q, and chain(g, c, sink); the term forms δ = (Q − Q0)/N.
+// chain() states ∂δ/∂(l, θ, a, V) once; the sink decides what to do with it: accumulate an
+// adjoint for the gradient (AdjointSink), or build one element's local gradient for its
+// Gauss–Newton block (LocalGradientSink). The global measures also serve as the constraints of
+// the constrained formulation.
 #include <cmath>
 #include <vector>
 
@@ -15,13 +18,66 @@ namespace rbc::energy {
 using geometry::Adjoint;
 using geometry::Geometry;
 
+/// Accumulates c·∂δ/∂(primitive) into an adjoint.
+struct AdjointSink {
+  Adjoint& adj;
+  void length(int j, double c) { adj.dl[j] += c; }
+  void angle(int j, double c) { adj.dtheta[j] += c; }
+  void area(int t, double c) { adj.da[t] += c; }
+  void volume(double c) { adj.dV += c; }
+};
+
+/// The gradient of one element's δ with respect to its (at most four) vertices.
+struct LocalGradient {
+  int count = 0;
+  int vertex[4];
+  double value[12];
+  void add(int v, const double* g3, double c) {
+    int k = 0;
+    while (k < count && vertex[k] != v) ++k;
+    if (k == count) {
+      vertex[count++] = v;
+      value[3 * k] = value[3 * k + 1] = value[3 * k + 2] = 0;
+    }
+    for (int i = 0; i < 3; ++i) value[3 * k + i] += c * g3[i];
+  }
+};
+
+/// Builds a LocalGradient from the measure's chain rule and the geometry's element kernels.
+struct LocalGradientSink {
+  const Geometry& g;
+  LocalGradient& out;
+  void length(int j, double c) {
+    double k[6];
+    g.length_gradient(j, k);
+    const mesh::Edge& e = g.mesh().edges()[j];
+    out.add(e.v1, k, c), out.add(e.v2, k + 3, c);
+  }
+  void angle(int j, double c) {
+    double k[12];
+    g.angle_gradient(j, k);
+    const mesh::Edge& e = g.mesh().edges()[j];
+    out.add(e.v1, k, c), out.add(e.v2, k + 3, c), out.add(e.w3, k + 6, c), out.add(e.w4, k + 9, c);
+  }
+  void area(int t, double c) {
+    double k[9];
+    g.area_gradient(t, k);
+    const mesh::Face& f = g.mesh().faces()[t];
+    out.add(f[0], k, c), out.add(f[1], k + 3, c), out.add(f[2], k + 6, c);
+  }
+};
+
 /// δ_j = l_j / l0_j − 1 (springs).
 struct SpringStretch {
   std::vector<double> l0;
   static constexpr unsigned needs = geometry::kLengths;
   int count() const { return static_cast<int>(l0.size()); }
+  static constexpr bool on_faces = false;
   double delta(const Geometry& g, int j) const { return g.length(j) / l0[j] - 1; }
-  void scatter(const Geometry&, int j, double c, Adjoint& adj) const { adj.dl[j] += c / l0[j]; }
+  template <class Sink>
+  void chain(const Geometry&, int j, double c, Sink& s) const {
+    s.length(j, c / l0[j]);
+  }
 };
 
 /// δ_t = a_t / a0_t − 1 (local area).
@@ -29,8 +85,12 @@ struct TriangleStretch {
   std::vector<double> a0;
   static constexpr unsigned needs = geometry::kAreas;
   int count() const { return static_cast<int>(a0.size()); }
+  static constexpr bool on_faces = true;
   double delta(const Geometry& g, int t) const { return g.area(t) / a0[t] - 1; }
-  void scatter(const Geometry&, int t, double c, Adjoint& adj) const { adj.da[t] += c / a0[t]; }
+  template <class Sink>
+  void chain(const Geometry&, int t, double c, Sink& s) const {
+    s.area(t, c / a0[t]);
+  }
 };
 
 /// Nonlinear bending: δm_j = (m_j − m0)/m_c with m_j = θ_j l_j / a_j^s (MODEL §4.2).
@@ -39,15 +99,17 @@ struct EdgeCurvature {
   double m0, mc;
   static constexpr unsigned needs = geometry::kAngles;
   int count() const { return edges; }
+  static constexpr bool on_faces = false;
   double delta(const Geometry& g, int j) const { return (g.angle(j) * g.length(j) / g.edge_area(j) - m0) / mc; }
-  void scatter(const Geometry& g, int j, double c, Adjoint& adj) const {
+  template <class Sink>
+  void chain(const Geometry& g, int j, double c, Sink& sink) const {
     const double s = g.edge_area(j), l = g.length(j), t = g.angle(j), k = c / mc;
-    adj.dtheta[j] += k * l / s;
-    adj.dl[j] += k * t / s;
+    sink.angle(j, k * l / s);
+    sink.length(j, k * t / s);
     const double ds = -k * t * l / (s * s) / 3.0;  // a^s = (a_A + a_B)/3
     const mesh::Edge& e = g.mesh().edges()[j];
-    adj.da[e.fa] += ds;
-    adj.da[e.fb] += ds;
+    sink.area(e.fa, ds);
+    sink.area(e.fb, ds);
   }
 };
 
@@ -57,18 +119,20 @@ struct BendingDensity {
   double m0;
   static constexpr unsigned needs = geometry::kAngles;
   int count() const { return edges; }
+  static constexpr bool on_faces = false;
   double delta(const Geometry& g, int j) const {
     const double s = g.edge_area(j);
     return g.angle(j) * g.length(j) / std::sqrt(s) - m0 * std::sqrt(s);
   }
-  void scatter(const Geometry& g, int j, double c, Adjoint& adj) const {
+  template <class Sink>
+  void chain(const Geometry& g, int j, double c, Sink& sink) const {
     const double s = g.edge_area(j), rs = std::sqrt(s), l = g.length(j), t = g.angle(j);
-    adj.dtheta[j] += c * l / rs;
-    adj.dl[j] += c * t / rs;
+    sink.angle(j, c * l / rs);
+    sink.length(j, c * t / rs);
     const double ds = c * (-0.5 * t * l / (s * rs) - 0.5 * m0 / rs) / 3.0;
     const mesh::Edge& e = g.mesh().edges()[j];
-    adj.da[e.fa] += ds;
-    adj.da[e.fb] += ds;
+    sink.area(e.fa, ds);
+    sink.area(e.fb, ds);
   }
 };
 
@@ -76,8 +140,9 @@ struct BendingDensity {
 struct TotalAreaMeasure {
   static constexpr unsigned needs = geometry::kAreas;
   double value(const Geometry& g) const { return g.total_area(); }
-  void scatter(const Geometry&, double c, Adjoint& adj) const {
-    for (double& d : adj.da) d += c;
+  template <class Sink>
+  void chain(const Geometry& g, double c, Sink& s) const {
+    for (int t = 0; t < g.mesh().num_faces(); ++t) s.area(t, c);
   }
 };
 
@@ -85,7 +150,10 @@ struct TotalAreaMeasure {
 struct VolumeMeasure {
   static constexpr unsigned needs = geometry::kVolume;
   double value(const Geometry& g) const { return g.volume(); }
-  void scatter(const Geometry&, double c, Adjoint& adj) const { adj.dV += c; }
+  template <class Sink>
+  void chain(const Geometry&, double c, Sink& s) const {
+    s.volume(c);
+  }
 };
 
 /// ΔA = D0 Σ l θ (direction-dependent area difference).
@@ -93,10 +161,11 @@ struct DdadMeasure {
   double D0;
   static constexpr unsigned needs = geometry::kAngles;
   double value(const Geometry& g) const { return g.delta_a(D0); }
-  void scatter(const Geometry& g, double c, Adjoint& adj) const {
+  template <class Sink>
+  void chain(const Geometry& g, double c, Sink& s) const {
     for (int j = 0; j < g.mesh().num_edges(); ++j) {
-      adj.dl[j] += c * D0 * g.angle(j);
-      adj.dtheta[j] += c * D0 * g.length(j);
+      s.length(j, c * D0 * g.angle(j));
+      s.angle(j, c * D0 * g.length(j));
     }
   }
 };
@@ -106,10 +175,11 @@ struct DiadMeasure {
   double D0, eps;
   static constexpr unsigned needs = geometry::kAngles;
   double value(const Geometry& g) const { return g.delta_a_prime(D0, eps); }
-  void scatter(const Geometry& g, double c, Adjoint& adj) const {
+  template <class Sink>
+  void chain(const Geometry& g, double c, Sink& s) const {
     for (int j = 0; j < g.mesh().num_edges(); ++j) {
-      adj.dl[j] += c * D0 * geometry::smooth_abs(g.angle(j), eps);
-      adj.dtheta[j] += c * D0 * g.length(j) * geometry::smooth_sign(g.angle(j), eps);
+      s.length(j, c * D0 * geometry::smooth_abs(g.angle(j), eps));
+      s.angle(j, c * D0 * g.length(j) * geometry::smooth_sign(g.angle(j), eps));
     }
   }
 };

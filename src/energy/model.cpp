@@ -50,3 +50,21 @@ Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, in
 }
 
 }  // namespace rbc::energy
+
+namespace rbc::energy {
+
+Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local) {
+  geom_.update(x, needs_ | geometry::kVolume);
+  RankOnes gn;
+  for (const auto& t : terms_) {
+    t->gauss_newton(geom_, local);
+    std::vector<double> u(dimension());
+    if (const double w = t->rank_one(geom_, u); w >= 0) {
+      gn.u.push_back(std::move(u));
+      gn.w.push_back(w);
+    }
+  }
+  return gn;
+}
+
+}  // namespace rbc::energy

@@ -33,6 +33,15 @@ class Model {
   /// only_term ≥ 0 restricts the evaluation to that term (index into terms()).
   Evaluation evaluate(std::span<const double> x, std::span<double> grad = {}, int only_term = -1);
 
+  /// The Gauss–Newton approximation of ∇²U at x: the element terms' blocks go to `local`, and
+  /// each global term gives one rank-one part w_k u_k u_kᵀ (u_k = ∇δ_k), returned. Shared by the
+  /// L-BFGS preconditioner and Ipopt's Hessian.
+  struct RankOnes {
+    std::vector<std::vector<double>> u;
+    std::vector<double> w;
+  };
+  RankOnes gauss_newton(std::span<const double> x, BlockSink& local);
+
   /// The geometry of the last evaluation (for measures and diagnostics).
   const geometry::Geometry& geometry() const { return geom_; }
   unsigned needs() const { return needs_; }

@@ -1,5 +1,6 @@
 #include "energy/term.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rbc::energy {
@@ -10,6 +11,8 @@ double usage(double d, double lo, double hi) {
   if (d < 0 && std::isfinite(lo)) return d / lo;
   return 0;
 }
+
+LawValue evaluate_law(const Law& law, double d) { return energy::evaluate(law, d); }
 
 double law_lower(const Law& law) {
   return std::visit([](const auto& l) { return l.lower(); }, law);
@@ -29,6 +32,36 @@ class ElementTerm final : public Term {
 
   double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
     return std::visit([&](const auto& law) { return run(law, g, adj, violation); }, law_);
+  }
+
+  void vertex_energies(const Geometry& g, std::vector<double>& pv) const override {
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double u = (weight_.empty() ? 1.0 : weight_[e]) * evaluate_law(law_, measure_.delta(g, e)).u;
+      if constexpr (M::on_faces) {
+        for (int v : g.mesh().faces()[e]) pv[v] += u / 3;
+      } else {
+        pv[g.mesh().edges()[e].v1] += u / 2;
+        pv[g.mesh().edges()[e].v2] += u / 2;
+      }
+    }
+  }
+
+  void gauss_newton(const Geometry& g, BlockSink& out) const override {
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double w = (weight_.empty() ? 1.0 : weight_[e]) * std::max(0.0, evaluate_law(law_, measure_.delta(g, e)).d2u);
+      if (w == 0) continue;
+      LocalGradient lg;
+      LocalGradientSink sink{g, lg};
+      measure_.chain(g, e, 1.0, sink);
+      for (int a = 0; a < lg.count; ++a)
+        for (int b = 0; b < lg.count; ++b) {
+          if (lg.vertex[a] < lg.vertex[b]) continue;
+          double block[9];
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) block[3 * i + j] = w * lg.value[3 * a + i] * lg.value[3 * b + j];
+          out.add(lg.vertex[a], lg.vertex[b], block);
+        }
+    }
   }
 
   LimitUsage limit_usage(const Geometry& g) const override {
@@ -55,7 +88,10 @@ class ElementTerm final : public Term {
       }
       const double w = weighted ? weight_[e] : 1.0;
       energy += w * v.u;
-      if (adj) measure_.scatter(g, e, w * v.du, *adj);
+      if (adj) {
+        AdjointSink sink{*adj};
+        measure_.chain(g, e, w * v.du, sink);
+      }
     }
     return energy;
   }
@@ -83,12 +119,31 @@ class GlobalTerm final : public Term {
       if (violation) *violation = {name(), -1, d, law_lower(law_), law_upper(law_)};
       return kInf;
     }
-    if (adj) measure_.scatter(g, v.du / norm_, *adj);
+    if (adj) {
+      AdjointSink sink{*adj};
+      measure_.chain(g, v.du / norm_, sink);
+    }
     return v.u;
   }
 
   LimitUsage limit_usage(const Geometry& g) const override {
     return {usage(delta(g), law_lower(law_), law_upper(law_)), -1};
+  }
+
+  void vertex_energies(const Geometry& g, std::vector<double>& pv) const override {
+    const double u = energy::evaluate(law_, delta(g)).u, A = g.total_area();
+    for (int t = 0; t < g.mesh().num_faces(); ++t)
+      for (int v : g.mesh().faces()[t]) pv[v] += u * g.area(t) / (3 * A);
+  }
+
+  double rank_one(const Geometry& g, std::span<double> u) const override {
+    Adjoint adj;
+    adj.reset(g.mesh());
+    AdjointSink sink{adj};
+    measure_.chain(g, 1.0 / norm_, sink);
+    std::fill(u.begin(), u.end(), 0.0);
+    g.backprop(adj, u);
+    return std::max(0.0, energy::evaluate(law_, delta(g)).d2u);
   }
   double kink_width() const override {
     if constexpr (requires { measure_.eps; }) return measure_.eps;

@@ -2,6 +2,7 @@
 // A term = a measure (δ per element, or one global δ) + a law U(δ) + per-element weights.
 // One virtual call per term per evaluation; the element loop inside is monomorphic.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,14 @@ struct Violation {
   std::string term;
   int element = -1;  // −1 for a global term
   double delta = 0, lower = 0, upper = 0;
+};
+
+/// Receives the 3×3 blocks (row-major) of a symmetric matrix coupling vertices a ≥ b; the
+/// receiver decides the storage (full scalar matrix, isotropic vertex matrix, Ipopt's Hessian).
+class BlockSink {
+ public:
+  virtual ~BlockSink() = default;
+  virtual void add(int a, int b, const double* block) = 0;
 };
 
 /// How close the elements of a term come to their limits: max of δ/δU (δ > 0) or δ/δL (δ < 0).
@@ -35,6 +44,13 @@ class Term {
   /// If an element is outside its limits (pure law), returns +inf and fills *violation.
   virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
   virtual LimitUsage limit_usage(const Geometry& g) const = 0;
+  /// Element terms: adds the lower blocks (a ≥ b) of Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (U″ clamped at 0).
+  virtual void gauss_newton(const Geometry&, BlockSink&) const {}
+  /// Global terms: writes u = ∇δ (3·#V) and returns the weight U″(δ) ≥ 0; element terms return −1.
+  virtual double rank_one(const Geometry&, std::span<double>) const { return -1; }
+  /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
+  /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
+  virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;
   /// Width in θ of the term's |θ| kink at θ_j = 0 (DIAD: the smoothing ϵ, 0 for the exact |θ|);
   /// negative for terms smooth in θ. Finite-difference steps must stay well inside it.
   virtual double kink_width() const { return -1; }

@@ -91,59 +91,72 @@ double Geometry::delta_a_prime(double D0, double eps) const {
   return D0 * s;
 }
 
+void Geometry::length_gradient(int j, double out[6]) const {
+  const double* e = &unit_[3 * j];
+  for (int k = 0; k < 3; ++k) out[k] = -e[k], out[3 + k] = e[k];
+}
+
+void Geometry::area_gradient(int t, double out[9]) const {
+  const double* n = &normal_[3 * t];
+  const auto& f = mesh_.faces()[t];
+  for (int k = 0; k < 3; ++k) {
+    double qr[3];
+    sub(&x_[3 * f[(k + 2) % 3]], &x_[3 * f[(k + 1) % 3]], qr);
+    cross(n, qr, &out[3 * k]);  // ½ n × (x_r − x_q)
+    for (int i = 0; i < 3; ++i) out[3 * k + i] *= 0.5;
+  }
+}
+
+void Geometry::angle_gradient(int j, double out[12]) const {
+  const mesh::Edge& E = mesh_.edges()[j];
+  const double l = len_[j];
+  double r3[3], r4[3];
+  sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
+  sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
+  const double* e = &unit_[3 * j];
+  const double s3 = dot(r3, e) / l, s4 = dot(r4, e) / l;
+  // n/h with h = 2a/l the wing height (the standard hinge gradient; sums to zero, no arccos).
+  const double ca = l / (2 * area_[E.fa]), cb = l / (2 * area_[E.fb]);
+  const double *na = &normal_[3 * E.fa], *nb = &normal_[3 * E.fb];
+  for (int k = 0; k < 3; ++k) {
+    out[k] = (1 - s3) * ca * na[k] + (1 - s4) * cb * nb[k];
+    out[3 + k] = s3 * ca * na[k] + s4 * cb * nb[k];
+    out[6 + k] = -ca * na[k];
+    out[9 + k] = -cb * nb[k];
+  }
+}
+
 void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
-  const std::span<const double> x = x_;
-  if (!adj.dl.empty())
-    for (int j = 0; j < mesh_.num_edges(); ++j) {
-      const double d = adj.dl[j];
-      if (d == 0) continue;
-      axpy(d, &unit_[3 * j], &g[3 * edges[j].v2]);
-      axpy(-d, &unit_[3 * j], &g[3 * edges[j].v1]);
+  double k[12];
+  for (int j = 0; j < mesh_.num_edges(); ++j) {
+    const mesh::Edge& E = edges[j];
+    if (const double d = adj.dl[j]; d != 0) {
+      length_gradient(j, k);
+      axpy(d, k, &g[3 * E.v1]);
+      axpy(d, k + 3, &g[3 * E.v2]);
     }
-  if (!adj.dtheta.empty())
-    for (int j = 0; j < mesh_.num_edges(); ++j) {
-      const double d = adj.dtheta[j];
-      if (d == 0) continue;
-      const mesh::Edge& E = edges[j];
-      const double l = len_[j];
-      const double *x1 = &x[3 * E.v1], *x3 = &x[3 * E.w3], *x4 = &x[3 * E.w4];
-      double r3[3], r4[3];
-      sub(x3, x1, r3);
-      sub(x4, x1, r4);
-      const double* e = &unit_[3 * j];
-      const double s3 = dot(r3, e) / l, s4 = dot(r4, e) / l;
-      // n/h with h = 2a/l the wing height (MODEL §6 hinge gradient).
-      const double ca = d * l / (2 * area_[E.fa]), cb = d * l / (2 * area_[E.fb]);
-      const double *na = &normal_[3 * E.fa], *nb = &normal_[3 * E.fb];
-      axpy(-ca, na, &g[3 * E.w3]);
-      axpy(-cb, nb, &g[3 * E.w4]);
-      axpy((1 - s3) * ca, na, &g[3 * E.v1]);
-      axpy((1 - s4) * cb, nb, &g[3 * E.v1]);
-      axpy(s3 * ca, na, &g[3 * E.v2]);
-      axpy(s4 * cb, nb, &g[3 * E.v2]);
+    if (const double d = adj.dtheta[j]; d != 0) {
+      angle_gradient(j, k);
+      axpy(d, k, &g[3 * E.v1]);
+      axpy(d, k + 3, &g[3 * E.v2]);
+      axpy(d, k + 6, &g[3 * E.w3]);
+      axpy(d, k + 9, &g[3 * E.w4]);
     }
-  if (!adj.da.empty())
-    for (int t = 0; t < mesh_.num_faces(); ++t) {
-      const double d = adj.da[t];
-      if (d == 0) continue;
-      const double* n = &normal_[3 * t];
-      for (int k = 0; k < 3; ++k) {
-        const int p = faces[t][k], q = faces[t][(k + 1) % 3], r = faces[t][(k + 2) % 3];
-        double qr[3], c[3];
-        sub(&x[3 * r], &x[3 * q], qr);
-        cross(n, qr, c);
-        axpy(0.5 * d, c, &g[3 * p]);  // ∂a/∂x_p = ½ n × (x_r − x_q)
-      }
+  }
+  for (int t = 0; t < mesh_.num_faces(); ++t)
+    if (const double d = adj.da[t]; d != 0) {
+      area_gradient(t, k);
+      for (int v = 0; v < 3; ++v) axpy(d, k + 3 * v, &g[3 * faces[t][v]]);
     }
   if (adj.dV != 0)
     for (int t = 0; t < mesh_.num_faces(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const int p = faces[t][k], q = faces[t][(k + 1) % 3], r = faces[t][(k + 2) % 3];
-        double c[3];
-        cross(&x[3 * q], &x[3 * r], c);
-        axpy(adj.dV / 6.0, c, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
+      for (int v = 0; v < 3; ++v) {
+        const int p = faces[t][v], q = faces[t][(v + 1) % 3], r = faces[t][(v + 2) % 3];
+        double c3[3];
+        cross(&x_[3 * q], &x_[3 * r], c3);
+        axpy(adj.dV / 6.0, c3, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
       }
 }
 

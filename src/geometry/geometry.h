@@ -47,6 +47,12 @@ class Geometry {
   /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
   void backprop(const Adjoint& adj, std::span<double> grad) const;
 
+  /// Per-element gradients (MODEL §6), the kernels of backprop and of the Gauss–Newton blocks:
+  /// ∂l_j/∂(x_v1, x_v2) [6]; ∂a_t/∂(x_p, x_q, x_r) [9]; ∂θ_j/∂(x_v1, x_v2, x_w3, x_w4) [12].
+  void length_gradient(int j, double out[6]) const;
+  void area_gradient(int t, double out[9]) const;
+  void angle_gradient(int j, double out[12]) const;
+
  private:
   const mesh::TriMesh& mesh_;
   std::span<const double> x_;

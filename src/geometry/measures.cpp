@@ -52,6 +52,18 @@ double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x) {
   return g.volume();
 }
 
+double asphericity(std::span<const double> x) {
+  const int nv = static_cast<int>(x.size() / 3);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) / nv;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < nv; ++i) {
+    const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
+    G += r * r.transpose() / nv;
+  }
+  return deformation_index(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(G, Eigen::EigenvaluesOnly).eigenvalues());
+}
+
 double reduced_volume(double area, double volume) {
   const double R0 = std::sqrt(area / (4 * M_PI));
   return volume / (4.0 / 3.0 * M_PI * R0 * R0 * R0);

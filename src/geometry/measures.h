@@ -21,6 +21,9 @@ struct ShapeMeasures {
   double h_min, h_max;   // thickness along that axis: dimple (minimum inside the rim) and rim maximum
 };
 
+/// Eq. 31 with the eigenvalues of the vertex gyration tensor (0 for a sphere); O(#V).
+double asphericity(std::span<const double> x);
+
 /// All measures at the geometry's current coordinates (geometry must be updated with angles).
 ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing);
 

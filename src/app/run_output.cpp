@@ -1,0 +1,145 @@
+#include "app/run_output.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "app/commands.h"
+#include "geometry/measures.h"
+#include "mesh/mesh_io.h"
+#include "util/atomic_file.h"
+#include "util/version.h"
+
+namespace rbc::app {
+namespace fs = std::filesystem;
+
+std::string run_folder(const config::Scene& s, const std::string& out_option) {
+  if (!out_option.empty()) return out_option;
+  if (!s.output_dir.empty()) return s.output_dir;
+  const fs::path cwd = fs::weakly_canonical(fs::current_path());
+  const fs::path src = fs::weakly_canonical(RBC_SOURCE_DIR);
+  const auto rel = cwd.lexically_relative(src);
+  const bool inside = !rel.empty() && *rel.begin() != "..";
+  if (inside) {
+    const char* tmp = std::getenv("TMPDIR");
+    return (fs::path(tmp ? tmp : "/tmp") / "rbcshape" / s.name).string();
+  }
+  return (fs::path("out") / s.name).string();
+}
+
+namespace {
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string history_csv(const energy::Model& model, const solver::Result& r) {
+  std::ostringstream out;
+  out.precision(12);
+  out << "# units: energy ε, length µm, gradient ε/µm; time: verlet τ, minimisers wall seconds\n";
+  out << "iteration,evaluations,time,energy";
+  for (const auto& t : model.terms()) out << ",energy_" << t->name();
+  out << ",gradient_inf,area,volume,delta_a,delta_a_prime,asphericity,mean_length,mean_area,mean_curvature\n";
+  for (const auto& h : r.history) {
+    out << h.iteration << ',' << h.evaluations << ',' << h.time << ',' << h.energy;
+    for (double e : h.per_term) out << ',' << e;
+    out << ',' << h.gnorm_inf << ',' << h.area << ',' << h.volume << ',' << h.delta_a << ',' << h.delta_a_prime << ','
+        << h.asphericity << ',' << h.mean_length << ',' << h.mean_area << ',' << h.mean_curvature << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r) {
+  geometry::Geometry g(model.mesh());
+  g.update(r.x, geometry::kAngles | geometry::kVolume);
+  const geometry::ShapeMeasures m = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
+  for (std::size_t i = 0; i < model.terms().size(); ++i)
+    energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
+  int pinned = 0;  // MODEL §6 / MINIMISER_PROBE §5: edges stuck on the |θ| kink
+  for (int j = 0; j < model.mesh().num_edges(); ++j) pinned += std::abs(g.angle(j)) < 1e-5;
+  return {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
+          {"units", "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm"},
+          {"scene", s.source},
+          {"name", s.name},
+          {"solver", r.method},
+          {"vertices", model.mesh().num_vertices()},
+          {"converged", r.converged},
+          {"stop_reason", r.stop_reason},
+          {"message", r.message},
+          {"iterations", r.iterations},
+          {"evaluations", r.evaluations},
+          {"factorizations", r.factorizations},
+          {"wall_time_s", r.wall_time},
+          {"residuals",
+           {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
+            {"gtol", s.solver.gtol},
+            {"relative_change_global", r.e_global},
+            {"relative_change_local", r.e_local}}},
+          {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
+          {"pinned_edges", pinned},
+          {"energy", energy},
+          {"measures",
+           {{"area", m.area},
+            {"volume", m.volume},
+            {"reduced_volume", m.reduced_volume},
+            {"delta_a", m.delta_a},
+            {"delta_a_prime", m.delta_a_prime},
+            {"diameter", m.diameter},
+            {"h_min", m.h_min},
+            {"h_max", m.h_max},
+            {"asphericity", m.asphericity_gyration},
+            {"asphericity_inertia", m.asphericity_inertia},
+            {"mean_length", m.mean_length},
+            {"mean_area", m.mean_area},
+            {"mean_curvature", m.mean_curvature}}}};
+}
+
+nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model,
+                         const solver::Result& r, bool plot) {
+  fs::create_directories(dir);
+  const fs::path d(dir);
+  write_file_atomic((d / "config.toml").string(), config::to_toml(s, false));
+  write_file_atomic((d / "history.csv").string(), history_csv(model, r));
+  mesh::write_mesh((d / "final.ply").string(), model.mesh(), r.x);
+
+  // Per-vertex data for ParaView: mean edge curvature m (= 2H), force −∇U, energy of each term.
+  const int nv = model.mesh().num_vertices();
+  geometry::Geometry g(model.mesh());
+  g.update(r.x, geometry::kAngles | geometry::kVolume);
+  std::vector<double> curvature(nv, 0.0), count(nv, 0.0), force(3 * nv);
+  for (int j = 0; j < model.mesh().num_edges(); ++j) {
+    const double mj = g.angle(j) * g.length(j) / g.edge_area(j);
+    for (int v : {model.mesh().edges()[j].v1, model.mesh().edges()[j].v2}) curvature[v] += mj, count[v] += 1;
+  }
+  for (int v = 0; v < nv; ++v) curvature[v] /= count[v];
+  model.evaluate(r.x, force);
+  for (double& f : force) f = -f;
+  std::vector<mesh::DataArray> point = {{"curvature", 1, curvature}, {"force", 3, force}};
+  for (const auto& t : model.terms()) {
+    std::vector<double> e(nv, 0.0);
+    t->vertex_energies(g, e);
+    point.push_back({"energy_" + t->name(), 1, std::move(e)});
+  }
+  std::vector<double> areas(model.mesh().num_faces());
+  for (int t = 0; t < model.mesh().num_faces(); ++t) areas[t] = g.area(t);
+  mesh::write_vtp((d / "final.vtp").string(), model.mesh(), r.x, point, {{"area", 1, areas}});
+
+  nlohmann::json summary = summary_json(s, model, r);
+  if (plot) {
+    // The picture is a convenience: a missing matplotlib must not fail a converged run.
+    const std::string cmd = "/usr/bin/python3 '" + std::string(RBC_SOURCE_DIR) + "/tools/plot_shape.py' '" +
+                            (d / "final.vtp").string() + "' '" + (d / "shape.png").string() + "' > /dev/null 2>&1";
+    summary["picture"] = std::system(cmd.c_str()) == 0 ? "shape.png" : "not made (needs /usr/bin/python3 with matplotlib)";
+  }
+  write_file_atomic((d / "summary.json").string(), summary.dump(2) + "\n");
+  return summary;
+}
+
+int run_exit_code(const solver::Result& r) {
+  if (r.stop_reason == "interrupted") return kInterrupted;
+  return r.converged ? kOk : kNotConverged;
+}
+
+}  // namespace rbc::app

@@ -1,0 +1,27 @@
+#pragma once
+// The run folder: config.toml (resolved, with version and units), history.csv, final.ply,
+// final.vtp, summary.json, shape.png. Every file is written atomically.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "config/scene.h"
+#include "energy/model.h"
+#include "solver/solver.h"
+
+namespace rbc::app {
+
+/// Where a run writes: --out, else output.dir, else out/<name> under the current directory,
+/// unless that is inside rbcshape's source tree (then ${TMPDIR:-/tmp}/rbcshape/<name>).
+std::string run_folder(const config::Scene& s, const std::string& out_option);
+
+/// Summary of a finished (or stopped) run; the keys are the stable contract documented in README.
+nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
+
+/// Writes every output file of the run into `dir` (created if needed). Returns the summary.
+nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model,
+                         const solver::Result& r, bool plot);
+
+/// Exit code of a run: 0 converged, 3 not converged, 4 interrupted.
+int run_exit_code(const solver::Result& r);
+
+}  // namespace rbc::app

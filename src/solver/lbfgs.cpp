@@ -1,0 +1,125 @@
+#include "solver/lbfgs.h"
+
+#include <cmath>
+#include <deque>
+
+#include "solver/preconditioner.h"
+
+namespace rbc::solver {
+namespace {
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+struct Pair {
+  std::vector<double> s, y;
+  double rho;
+};
+
+// d = −H g by the two-loop recursion with H0 = P⁻¹.
+void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::vector<double>& g,
+               std::vector<double>& d) {
+  std::vector<double> q = g, r;
+  std::vector<double> alpha(mem.size());
+  for (std::size_t k = mem.size(); k-- > 0;) {
+    alpha[k] = mem[k].rho * dot(mem[k].s, q);
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] -= alpha[k] * mem[k].y[i];
+  }
+  P.apply(q, r);
+  for (std::size_t k = 0; k < mem.size(); ++k) {
+    const double beta = mem[k].rho * dot(mem[k].y, r);
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] += mem[k].s[i] * (alpha[k] - beta);
+  }
+  d.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
+}
+
+double mean_edge_length(energy::Model& model, const std::vector<double>& x) {
+  geometry::Geometry g(model.mesh());
+  g.update(x, geometry::kLengths);
+  double s = 0;
+  for (int j = 0; j < model.mesh().num_edges(); ++j) s += g.length(j);
+  return s / model.mesh().num_edges();
+}
+
+}  // namespace
+
+Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+  constexpr double c1 = 1e-4, c2 = 0.9;
+  Result r;
+  std::vector<double> x = x0, g, xn, gn, d;
+  energy::Evaluation e = mon.evaluate(x, g);
+  Preconditioner P(model, o.sigma, o.preconditioner == "full" ? PreconditionerKind::Full : PreconditionerKind::Vertex);
+  P.rebuild(x);
+  r.factorizations = 1;
+  // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton
+  // model (positive definite) can promise steps the true, buckling energy does not honour.
+  const double max_step = 0.5 * mean_edge_length(model, x);
+  std::deque<Pair> mem;
+  long iter = 0;
+  mon.record(iter, mon.elapsed(), x, e, g, true);
+  while (true) {
+    if (inf_norm(g) <= o.gtol) {
+      r.converged = true;
+      r.stop_reason = "gradient";
+      break;
+    }
+    if (mon.must_stop(r)) break;
+    if (iter > 0 && iter % o.precondition_every == 0) {
+      P.rebuild(x);
+      ++r.factorizations;
+    }
+    direction(mem, P, g, d);
+    double gd = dot(g, d);
+    if (!(gd < 0)) {  // not a descent direction: forget the curvature pairs
+      mem.clear();
+      direction(mem, P, g, d);
+      gd = dot(g, d);
+    }
+    // Weak-Wolfe bracketing line search; an approximate-Wolfe step is accepted when the change
+    // in f is at round-off, where Armijo can no longer be decided (MINIMISER_PROBE §2).
+    double lo = 0, hi = INFINITY, a = std::min(1.0, max_step / std::max(inf_norm(d), 1e-300));
+    bool accepted = false;
+    energy::Evaluation en;
+    for (int ls = 0; ls < 40 && !accepted; ++ls) {
+      xn.resize(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) xn[i] = x[i] + a * d[i];
+      en = mon.evaluate(xn, gn);
+      const double gnd = dot(gn, d);
+      const bool round_off = std::abs(en.total - e.total) <= 1e-12 * std::abs(e.total);
+      if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd) accepted = true;
+      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd) hi = a;
+      else if (gnd < c2 * gd) lo = a;
+      else accepted = true;
+      if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * a;
+    }
+    if (!accepted) {
+      r.stop_reason = "line_search";
+      r.message = "no step satisfied the Wolfe conditions in 40 trials";
+      break;
+    }
+    Pair p{std::vector<double>(x.size()), std::vector<double>(x.size()), 0};
+    for (std::size_t i = 0; i < x.size(); ++i) p.s[i] = xn[i] - x[i], p.y[i] = gn[i] - g[i];
+    const double sy = dot(p.s, p.y);
+    if (sy > 1e-16 * std::sqrt(dot(p.s, p.s) * dot(p.y, p.y))) {
+      p.rho = 1 / sy;
+      mem.push_back(std::move(p));
+      if (static_cast<int>(mem.size()) > o.memory) mem.pop_front();
+    }
+    r.x_previous = x;
+    x.swap(xn);
+    g.swap(gn);
+    e = en;
+    ++iter;
+    mon.record(iter, mon.elapsed(), x, e, g);
+  }
+  mon.record(iter, mon.elapsed(), x, e, g, true);
+  r.x = x;
+  r.iterations = iter;
+  return r;
+}
+
+}  // namespace rbc::solver

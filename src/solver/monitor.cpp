@@ -1,0 +1,99 @@
+#include "solver/monitor.h"
+
+#include <cmath>
+
+#include "geometry/measures.h"
+#include "util/interrupt.h"
+
+namespace rbc::solver {
+
+double inf_norm(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+Monitor::Monitor(energy::Model& model, const Options& options, const Progress& progress)
+    : model_(model), options_(options), progress_(progress), geom_(model.mesh()) {}
+
+energy::Evaluation Monitor::evaluate(const std::vector<double>& x, std::vector<double>& g) {
+  ++evaluations_;
+  g.resize(x.size());
+  return model_.evaluate(x, g);
+}
+
+double Monitor::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& x, const energy::Evaluation& e,
+                        const std::vector<double>& g) {
+  geom_.update(x, geometry::kAngles | geometry::kVolume);
+  HistoryRow r;
+  r.iteration = iteration;
+  r.evaluations = evaluations_;
+  r.time = time;
+  r.energy = e.total;
+  r.per_term = e.per_term;
+  r.gnorm_inf = inf_norm(g);
+  r.area = geom_.total_area();
+  r.volume = geom_.volume();
+  const auto& p = model_.params();
+  r.delta_a = geom_.delta_a(p.D0);
+  r.delta_a_prime = geom_.delta_a_prime(p.D0, p.diad_smoothing);
+  const int ne = model_.mesh().num_edges();
+  for (int j = 0; j < ne; ++j) {
+    r.mean_length += geom_.length(j) / ne;
+    r.mean_curvature += geom_.angle(j) * geom_.length(j) / geom_.edge_area(j) / ne;
+  }
+  r.mean_area = r.area / model_.mesh().num_faces();
+  r.asphericity = geometry::asphericity(x);
+  return r;
+}
+
+void Monitor::record(long iteration, double time, const std::vector<double>& x, const energy::Evaluation& e,
+                     const std::vector<double>& g, bool force) {
+  if (!force && iteration % options_.record_every != 0) return;
+  if (iteration == last_recorded_) return;
+  last_recorded_ = iteration;
+  history_.push_back(row(iteration, time, x, e, g));
+  if (progress_) progress_(history_.back());
+}
+
+bool Monitor::must_stop(Result& r) const {
+  if (interrupt_requested()) r.stop_reason = "interrupted";
+  else if (evaluations_ >= options_.max_evaluations) r.stop_reason = "max_evaluations";
+  else return false;
+  return true;
+}
+
+void Monitor::finish(Result& r) {
+  std::vector<double> g;
+  const energy::Evaluation e = model_.evaluate(r.x, g = std::vector<double>(r.x.size()));
+  r.energy = e.total;
+  r.per_term = e.per_term;
+  r.gnorm_inf = inf_norm(g);
+  r.evaluations = evaluations_;
+  r.wall_time = elapsed();
+  if (!std::isfinite(r.energy) || !std::isfinite(r.gnorm_inf)) {
+    r.converged = false;
+    r.stop_reason = "non_finite";
+  }
+  // MODEL §8: relative changes of the globals (A, V, ΔA, ΔA′) and local averages (l̄, ā, m̄).
+  if (!r.x_previous.empty()) {
+    const HistoryRow a = row(0, 0, r.x_previous, e, g), b = row(0, 0, r.x, e, g);
+    auto rel = [](double p, double q) { return std::abs(q - p) / std::max(std::abs(p), 1e-300); };
+    r.e_global = std::max({rel(a.area, b.area), rel(a.volume, b.volume), rel(a.delta_a, b.delta_a),
+                           rel(a.delta_a_prime, b.delta_a_prime)});
+    r.e_local = std::max({rel(a.mean_length, b.mean_length), rel(a.mean_area, b.mean_area),
+                          rel(a.mean_curvature, b.mean_curvature)});
+  }
+  geom_.update(r.x, geometry::kAngles | geometry::kVolume);
+  for (const auto& t : model_.terms()) {
+    const energy::LimitUsage u = t->limit_usage(geom_);
+    if (u.fraction > r.worst_limit_fraction) r.worst_limit_fraction = u.fraction, r.worst_limit_term = t->name();
+  }
+  r.history = std::move(history_);
+}
+
+}  // namespace rbc::solver

@@ -1,0 +1,129 @@
+#include "solver/preconditioner.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace rbc::solver {
+namespace {
+
+// Full mode: every scalar entry of the lower blocks, as triplets.
+class TripletSink final : public energy::BlockSink {
+ public:
+  std::vector<Eigen::Triplet<double>> t;
+  void add(int a, int b, const double* m) override {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (3 * a + i >= 3 * b + j) t.emplace_back(3 * a + i, 3 * b + j, m[3 * i + j]);
+  }
+};
+
+// Vertex mode: trace/3 of each block, accumulated in place into a matrix whose (lower) pattern
+// was fixed once: every vertex pair sharing an edge, a face or a hinge.
+class VertexSink final : public energy::BlockSink {
+ public:
+  explicit VertexSink(Eigen::SparseMatrix<double>& K) : K_(K) {}
+  void add(int a, int b, const double* m) override {
+    // Column b holds rows ≥ b, sorted; the pattern has every pair an element can couple.
+    const int* rows = K_.innerIndexPtr();
+    const int begin = K_.outerIndexPtr()[b], end = K_.outerIndexPtr()[b + 1];
+    const int k = static_cast<int>(std::lower_bound(rows + begin, rows + end, a) - rows);
+    K_.valuePtr()[k] += (m[0] + m[4] + m[8]) / 3.0;
+  }
+
+ private:
+  Eigen::SparseMatrix<double>& K_;
+};
+
+Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto pair = [&t](int a, int b) { t.emplace_back(std::max(a, b), std::min(a, b), 0.0); };
+  for (int v = 0; v < mesh.num_vertices(); ++v) pair(v, v);
+  for (const mesh::Edge& e : mesh.edges()) {
+    const int h[4] = {e.v1, e.v2, e.w3, e.w4};
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < i; ++j) pair(h[i], h[j]);
+  }
+  Eigen::SparseMatrix<double> K(mesh.num_vertices(), mesh.num_vertices());
+  K.setFromTriplets(t.begin(), t.end());
+  K.makeCompressed();
+  return K;
+}
+
+}  // namespace
+
+Preconditioner::Preconditioner(energy::Model& model, double sigma, PreconditionerKind kind)
+    : model_(model), sigma_(sigma), kind_(kind) {
+  if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(model.mesh());
+}
+
+bool Preconditioner::rebuild(const std::vector<double>& x) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = model_.dimension();
+  energy::Model::RankOnes gn;
+  if (kind_ == PreconditionerKind::Vertex) {
+    std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
+    VertexSink sink(K_);
+    gn = model_.gauss_newton(x, sink);
+    K_.diagonal().array() += sigma_;
+  } else {
+    TripletSink sink;
+    gn = model_.gauss_newton(x, sink);
+    for (int i = 0; i < n; ++i) sink.t.emplace_back(i, i, sigma_);
+    K_.resize(n, n);
+    K_.setFromTriplets(sink.t.begin(), sink.t.end());
+  }
+  if (!analysed_) ldlt_.analyzePattern(K_);  // the pattern is fixed by the mesh
+  analysed_ = true;
+  ldlt_.factorize(K_);
+  ready_ = ldlt_.info() == Eigen::Success;
+  const int k = static_cast<int>(gn.u.size());
+  U_.resize(n, k);
+  w_.resize(k);
+  for (int c = 0; c < k; ++c) {
+    U_.col(c) = Eigen::Map<const Eigen::VectorXd>(gn.u[c].data(), n);
+    w_[c] = gn.w[c];
+  }
+  if (ready_ && k > 0) {
+    Z_.resize(n, k);
+    for (int col = 0; col < k; ++col) {
+      std::vector<double> u(U_.col(col).data(), U_.col(col).data() + n), z;
+      solve_base(u, z);
+      Z_.col(col) = Eigen::Map<const Eigen::VectorXd>(z.data(), n);
+    }
+    small_ = Eigen::MatrixXd::Identity(k, k) + w_.asDiagonal() * (U_.transpose() * Z_);
+    small_lu_.compute(small_);
+  }
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return ready_;
+}
+
+void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double>& out) const {
+  const int n = model_.dimension();
+  out.resize(n);
+  if (kind_ == PreconditionerKind::Vertex) {
+    // (K ⊗ I₃)⁻¹: the three coordinate components are three right-hand sides of K.
+    Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> V(v.data(), n / 3, 3);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> O(out.data(), n / 3, 3);
+    O = ldlt_.solve(Eigen::MatrixXd(V));
+  } else {
+    Eigen::Map<Eigen::VectorXd>(out.data(), n) = ldlt_.solve(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
+  }
+}
+
+void Preconditioner::apply(const std::vector<double>& v, std::vector<double>& out) const {
+  const int n = model_.dimension();
+  out.resize(n);
+  if (!ready_) {
+    for (int i = 0; i < n; ++i) out[i] = v[i] / sigma_;
+    return;
+  }
+  solve_base(v, out);
+  if (U_.cols() > 0) {
+    // Woodbury: (B + U W Uᵀ)⁻¹ v = z − Z (I + W UᵀZ)⁻¹ W Uᵀ z, z = B⁻¹ v.
+    Eigen::Map<Eigen::VectorXd> o(out.data(), n);
+    const Eigen::VectorXd c = small_lu_.solve(w_.asDiagonal() * (U_.transpose() * o));
+    o -= Z_ * c;
+  }
+}
+
+}  // namespace rbc::solver

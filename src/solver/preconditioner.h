@@ -1,0 +1,44 @@
+#pragma once
+// P = Σ_e U″(δ_e) ∇δ_e∇δ_eᵀ (springs, triangles, bending edges) + σI, factorised by a sparse
+// LDLᵀ, plus the global terms (A, V, ΔA, ΔA′) as rank-one updates applied through Woodbury.
+// MINIMISER_PROBE §3: it takes the condition number at the minimum from ~4e4 to ~4.
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <memory>
+#include <vector>
+
+#include "energy/model.h"
+
+namespace rbc::solver {
+
+/// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
+///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
+/// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3, factorised at #V × #V (27× fewer flops).
+enum class PreconditionerKind { Full, Vertex };
+
+class Preconditioner {
+ public:
+  Preconditioner(energy::Model& model, double sigma, PreconditionerKind kind = PreconditionerKind::Vertex);
+  /// Assembles and factorises at x. Returns false if the factorisation failed.
+  bool rebuild(const std::vector<double>& x);
+  /// out = P⁻¹ v.
+  void apply(const std::vector<double>& v, std::vector<double>& out) const;
+  double last_build_seconds() const { return build_seconds_; }
+
+ private:
+  void solve_base(const std::vector<double>& v, std::vector<double>& out) const;  // B⁻¹ v
+  energy::Model& model_;
+  double sigma_;
+  PreconditionerKind kind_;
+  Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  bool analysed_ = false;
+  Eigen::MatrixXd U_, Z_;     // global gradients u_k and B⁻¹u_k (columns)
+  Eigen::VectorXd w_;         // their weights
+  Eigen::MatrixXd small_;     // I + W UᵀZ, factorised below
+  Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
+  bool ready_ = false;
+  double build_seconds_ = 0;
+};
+
+}  // namespace rbc::solver

@@ -1,0 +1,62 @@
+#pragma once
+// One problem, four solvers: all minimise (or relax) the same Model on the same flat 3·#V
+// coordinate array, stop on the same rule (‖∇U‖∞ ≤ gtol) and report the same Result.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "energy/model.h"
+
+namespace rbc::solver {
+
+struct Options {
+  std::string method = "lbfgs";  // lbfgs | nlopt | ipopt | verlet
+  double gtol = 3e-4;            // ε/µm
+  long max_evaluations = 200000;
+  int memory = 10;
+  int precondition_every = 20;
+  double sigma = 1.0;            // shift of the Gauss–Newton preconditioner (ε/µm²)
+  std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
+  bool constrain_delta_a = false;
+  double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
+  int record_every = 1;          // history row every N iterations (verlet: steps)
+};
+
+/// One row of history.csv.
+struct HistoryRow {
+  long iteration = 0, evaluations = 0;
+  double time = 0;  // verlet: simulated time (τ); minimisers: wall seconds
+  double energy = 0;
+  std::vector<double> per_term;
+  double gnorm_inf = 0;
+  double area = 0, volume = 0, delta_a = 0, delta_a_prime = 0, asphericity = 0;
+  double mean_length = 0, mean_area = 0, mean_curvature = 0;
+};
+
+struct Result {
+  std::vector<double> x, x_previous;  // final iterate and the one before (for §8's relative changes)
+  bool converged = false;
+  std::string stop_reason;  // gradient | max_evaluations | t_max | interrupted | line_search | solver_error
+  long iterations = 0, evaluations = 0;
+  int factorizations = 0;
+  double wall_time = 0, energy = 0, gnorm_inf = 0;
+  std::vector<double> per_term;
+  double e_global = 0, e_local = 0;  // MODEL §8 relative changes between the last two iterates
+  double worst_limit_fraction = 0;   // largest δ/limit over every element of every term
+  std::string worst_limit_term;
+  std::vector<HistoryRow> history;
+  std::string message;  // solver-specific detail
+  std::string method;
+};
+
+/// Called with each recorded history row (progress display).
+using Progress = std::function<void(const HistoryRow&)>;
+
+/// Runs options.method from x0. `model` must use the continued laws (line-search safe); verlet
+/// builds its guard from the pure laws itself. Never throws for non-convergence: the Result says.
+Result solve(energy::Model& model, const std::vector<double>& x0, const Options& options, const Progress& progress);
+
+/// ‖v‖∞.
+double inf_norm(const std::vector<double>& v);
+
+}  // namespace rbc::solver

@@ -1,0 +1,62 @@
+#include "solver/verlet.h"
+
+#include <cmath>
+
+namespace rbc::solver {
+
+Result verlet(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+  (void)model;
+  Result r;
+  const std::size_t n = x0.size();
+  std::vector<double> x = x0, v(n, 0.0), g, xn(n), vh(n), gn;
+  energy::Evaluation e = mon.evaluate(x, g);
+  double t = 0, dt = o.dt;
+  const double m = o.mass, mu = o.damping;
+  long step = 0;
+  int halvings = 0;
+  mon.record(step, t, x, e, g, true);
+  while (true) {
+    if (inf_norm(g) <= o.gtol) {
+      r.converged = true;
+      r.stop_reason = "gradient";
+      break;
+    }
+    if (mon.must_stop(r)) break;
+    if (t >= o.t_max) {
+      r.stop_reason = "t_max";
+      break;
+    }
+    // 1–2: half kick with drag, drift.
+    for (std::size_t i = 0; i < n; ++i) {
+      vh[i] = v[i] + dt / (2 * m) * (-g[i] - mu * v[i]);
+      xn[i] = x[i] + dt * vh[i];
+    }
+    // 3: forces; the guard: a step that crosses a limit is redone with Δt/2.
+    const energy::Evaluation en = mon.evaluate(xn, gn);
+    if (!en.feasible || !std::isfinite(en.total)) {
+      dt *= 0.5;
+      if (++halvings > 30) {
+        r.stop_reason = "solver_error";
+        r.message = "time step halved 30 times at a limit (" + en.violation.term + ")";
+        break;
+      }
+      continue;
+    }
+    // 4: second half kick, the drag implicit.
+    for (std::size_t i = 0; i < n; ++i) v[i] = (vh[i] + dt / (2 * m) * -gn[i]) / (1 + mu * dt / (2 * m));
+    r.x_previous = x;
+    x.swap(xn);
+    g.swap(gn);
+    e = en;
+    t += dt;
+    ++step;
+    mon.record(step, t, x, e, g);
+  }
+  mon.record(step, t, x, e, g, true);
+  r.x = x;
+  r.iterations = step;
+  if (halvings) r.message = "time step halved " + std::to_string(halvings) + " times by the limit guard";
+  return r;
+}
+
+}  // namespace rbc::solver
