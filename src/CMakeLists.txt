@@ -25,7 +25,9 @@ add_library(rbc_config STATIC config/scene.cpp config/scene_mesh.cpp)
 target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::tomlplusplus rbc_warnings)
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
-add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp)
+add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp
+            app/run.cpp app/run_output.cpp)
+target_compile_definitions(rbc_app PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
 add_executable(rbcshape cli/main.cpp)
 target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)

@@ -21,6 +21,20 @@ int energy(const SceneArgs& a, bool continued);
 int check_gradient(const SceneArgs& a, double perturb, double tolerance);
 int config(const SceneArgs& a, bool defaults);
 
+struct RunArgs {
+  SceneArgs scene;
+  std::string out;     // --out DIR
+  std::string solver;  // --solver; empty: the scene's solver.method
+  bool quiet = false, verbose = false, plot = true;
+};
+int run(const RunArgs& a);
+
+struct CompareArgs {
+  RunArgs run;
+  std::string first = "lbfgs", second = "verlet";
+};
+int compare(const CompareArgs& a);
+
 struct MeshArgs {
   std::string action;  // generate | remesh | check | convert
   std::string input, output;

@@ -48,6 +48,25 @@ int main(int argc, char** argv) {
   
   c_cfg->add_flag("--defaults", defaults, "print the commented default scene");
 
+  RunArgs ra;
+  auto add_run_options = [](CLI::App* cmd, RunArgs& r) {
+    add_scene_options(cmd, r.scene);
+    cmd->add_option("--out", r.out, "run folder (default: output.dir, else out/<name>; never the source tree)");
+    cmd->add_flag("--quiet", r.quiet, "no progress line and no closing message");
+    cmd->add_flag("--verbose", r.verbose, "print every history row");
+    cmd->add_flag("!--no-plot", r.plot, "do not draw shape.png");
+  };
+  auto* c_run = app.add_subcommand("run", "find the equilibrium shape of a scene and write its run folder");
+  add_run_options(c_run, ra);
+  c_run->add_option("--solver", ra.solver, "lbfgs | nlopt | ipopt | verlet (default: solver.method)")
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}));
+
+  CompareArgs ca;
+  auto* c_cmp = app.add_subcommand("compare", "run two solvers on one scene and compare shapes, measures and cost");
+  add_run_options(c_cmp, ca.run);
+  c_cmp->add_option("--first", ca.first, "first solver")->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))->capture_default_str();
+  c_cmp->add_option("--second", ca.second, "second solver")->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))->capture_default_str();
+
   MeshArgs ma;
   auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
   c_mesh->require_subcommand(1);
@@ -82,6 +101,8 @@ int main(int argc, char** argv) {
     if (c_en->parsed()) return energy(en, continued);
     if (c_grad->parsed()) return check_gradient(grad, perturb, tolerance);
     if (c_cfg->parsed()) return config(cfg, defaults);
+    if (c_run->parsed()) return run(ra);
+    if (c_cmp->parsed()) return compare(ca);
     for (auto* sub : {m_gen, m_rem, m_chk, m_cnv})
       if (sub->parsed()) ma.action = sub->get_name();
     return mesh(ma);

@@ -38,6 +38,7 @@ struct SolverSpec {
   int max_evaluations = 200000;
   int memory = 10;               // L-BFGS history
   int precondition_every = 20;   // iterations between preconditioner rebuilds
+  std::string preconditioner = "vertex";  // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
   bool constrain_delta_a = false;  // ipopt: ΔA as a hard constraint too (bilayer couple)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 };

@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <vector>
 
@@ -18,9 +20,10 @@ struct Frame {
   Eigen::Vector3d centre, u, v, axis;
 };
 
-// Thickness along the axis through point (a, b) of the (u, v) plane: distance between the outermost
-// crossings of that line with the surface, or −1 if it crosses fewer than twice.
-double thickness_at(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d>& local, double a, double b) {
+// The outermost crossings (bottom, top) of the line along the axis through (a, b) of the (u, v)
+// plane with the surface; {NaN, NaN} if it crosses fewer than twice.
+std::pair<double, double> crossings_at(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d>& local, double a,
+                                       double b) {
   double zmin = INFINITY, zmax = -INFINITY;
   int hits = 0;
   for (const mesh::Face& f : mesh.faces()) {
@@ -35,7 +38,36 @@ double thickness_at(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d
     zmax = std::max(zmax, z);
     ++hits;
   }
-  return hits >= 2 ? zmax - zmin : -1.0;
+  if (hits < 2) return {NAN, NAN};
+  return {zmin, zmax};
+}
+
+// Largest distance from a point of `pts` mirrored through z = 0 to the nearest point of `pts`
+// (a uniform grid keeps it near-linear in #V).
+double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d lo = pts[0], hi = pts[0];
+  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double cell = std::max((hi - lo).maxCoeff() / std::cbrt(static_cast<double>(pts.size())), 1e-12);
+  auto key = [&](const Eigen::Vector3d& p, int k) { return static_cast<long>(std::floor((p[k] - lo[k]) / cell)); };
+  std::map<std::array<long, 3>, std::vector<int>> grid;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) grid[{key(pts[i], 0), key(pts[i], 1), key(pts[i], 2)}].push_back(i);
+  double worst = 0;
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q(p.x(), p.y(), -p.z());
+    double best = INFINITY;
+    for (int r = 1; best == INFINITY || r <= 2; ++r) {  // widen until something is found, then one ring more
+      for (long i = -r; i <= r; ++i)
+        for (long j = -r; j <= r; ++j)
+          for (long k = -r; k <= r; ++k) {
+            auto it = grid.find({key(q, 0) + i, key(q, 1) + j, key(q, 2) + k});
+            if (it == grid.end()) continue;
+            for (int v : it->second) best = std::min(best, (pts[v] - q).norm());
+          }
+      if (r > 64) break;
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
 }
 
 }  // namespace
@@ -115,18 +147,29 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
   // Thickness profile t(ρ), averaged over 8 azimuths; h_max its maximum, h_min its minimum inside
   // the radius of that maximum (the dimple; for a convex shape the centre).
   constexpr int kRadii = 48, kAzimuths = 8;
-  std::vector<double> profile(kRadii, -1.0);
+  std::vector<double> profile(kRadii, -1.0), top(kRadii, NAN), bottom(kRadii, NAN);
   for (int k = 0; k < kRadii; ++k) {
     const double rho = 0.98 * rmax * k / (kRadii - 1);
-    double sum = 0;
+    double sum = 0, zt = 0, zb = 0;
     int count = 0;
     for (int a = 0; a < (k == 0 ? 1 : kAzimuths); ++a) {
       const double phi = 2 * M_PI * a / kAzimuths;
-      const double t = thickness_at(mesh, local, rho * std::cos(phi), rho * std::sin(phi));
-      if (t >= 0) sum += t, ++count;
+      const auto [z0, z1] = crossings_at(mesh, local, rho * std::cos(phi), rho * std::sin(phi));
+      if (std::isfinite(z0)) sum += z1 - z0, zt += z1, zb += z0, ++count;
     }
-    if (count) profile[k] = sum / count;
+    if (count) profile[k] = sum / count, top[k] = zt / count, bottom[k] = zb / count;
   }
+  double top_max = -INFINITY, bottom_min = INFINITY;
+  for (int k = 0; k < kRadii; ++k)
+    if (std::isfinite(top[k])) top_max = std::max(top_max, top[k]), bottom_min = std::min(bottom_min, bottom[k]);
+  m.dimple_top = std::isfinite(top[0]) ? top_max - top[0] : 0;
+  m.dimple_bottom = std::isfinite(bottom[0]) ? bottom[0] - bottom_min : 0;
+  // Mirror through the mid-plane of the axis extent.
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (const auto& p : local) zlo = std::min(zlo, p.z()), zhi = std::max(zhi, p.z());
+  std::vector<Eigen::Vector3d> centred = local;
+  for (auto& p : centred) p.z() -= 0.5 * (zlo + zhi);
+  m.mirror_asymmetry = mirror_distance(centred) / m.diameter;
   const int kmax = static_cast<int>(std::max_element(profile.begin(), profile.end()) - profile.begin());
   m.h_max = profile[kmax];
   m.h_min = m.h_max;

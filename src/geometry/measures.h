@@ -19,6 +19,8 @@ struct ShapeMeasures {
   double asphericity_gyration, asphericity_inertia;  // Eq. 31 with gyration / inertia eigenvalues
   double diameter;       // 2 × largest distance from the short principal axis
   double h_min, h_max;   // thickness along that axis: dimple (minimum inside the rim) and rim maximum
+  double dimple_top, dimple_bottom;  // depth of the centre below the rim on each face (> 0: concave)
+  double mirror_asymmetry;  // max distance of the shape mirrored through its mid-plane to the shape, / diameter
 };
 
 /// Eq. 31 with the eigenvalues of the vertex gyration tensor (0 for a sphere); O(#V).

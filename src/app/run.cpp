@@ -1,0 +1,173 @@
+// `rbcshape run` and `rbcshape compare`: solve a scene, write its run folder.
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "app/run_output.h"
+#include "app/scene_input.h"
+#include "util/error.h"
+#include "util/atomic_file.h"
+#include "util/interrupt.h"
+
+namespace rbc::app {
+namespace {
+
+solver::Options options_for(const config::Scene& s, const std::string& method) {
+  solver::Options o;
+  o.method = method.empty() ? s.solver.method : method;
+  o.gtol = s.solver.gtol;
+  o.max_evaluations = s.solver.max_evaluations;
+  o.memory = s.solver.memory;
+  o.precondition_every = s.solver.precondition_every;
+  o.preconditioner = s.solver.preconditioner;
+  o.constrain_delta_a = s.solver.constrain_delta_a;
+  o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping, o.t_max = s.solver.t_max;
+  o.record_every = o.method == "verlet" ? 100 : 1;
+  return o;
+}
+
+// One status line on stderr, rewritten in place on a terminal; every row with --verbose.
+class ProgressLine {
+ public:
+  ProgressLine(bool quiet, bool verbose) : tty_(!quiet && ::isatty(2)), verbose_(verbose && !quiet) {}
+  void operator()(const solver::HistoryRow& h) {
+    const double t = seconds();
+    if (!verbose_ && (!tty_ || t - last_ < 0.2)) return;
+    last_ = t;
+    std::fprintf(stderr, "%s iter %7ld  evals %7ld  E %.8g ε  |g|∞ %.3e  %.0f evals/s  %.1f s%s", verbose_ ? "" : "\r",
+                 h.iteration, h.evaluations, h.energy, h.gnorm_inf, h.evaluations / std::max(t, 1e-9), t,
+                 verbose_ ? "\n" : "   ");
+    shown_ = true;
+  }
+  ~ProgressLine() {
+    if (shown_ && !verbose_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  bool tty_, verbose_, shown_ = false;
+  double last_ = -1;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// A scene, its meshes and its model, kept together (the model refers to the mesh).
+struct Execution {
+  config::Scene scene;
+  std::unique_ptr<config::SceneMeshes> meshes;
+  std::unique_ptr<energy::Model> model;
+  solver::Result result;
+};
+
+Execution execute(const RunArgs& a, const std::string& method) {
+  Execution ex;
+  ex.scene = load(a.scene);
+  if (!method.empty()) ex.scene.solver.method = method;
+  const solver::Options o = options_for(ex.scene, method);
+  ex.meshes = std::make_unique<config::SceneMeshes>(build_meshes(ex.scene, a.scene.mesh));
+  const auto& ref = ex.meshes->reference;
+  // A start outside a barrier limit is refused: the pure laws must be finite there.
+  {
+    energy::Model pure(ref.mesh, ref.x, ex.scene.model, false);
+    const energy::Evaluation e = pure.evaluate(ex.meshes->start);
+    if (!e.feasible)
+      throw InputError(ex.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term +
+                       "'" + (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
+                       ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
+                       ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
+  }
+  // The dynamics runs on the pure laws (its guard halves Δt at a limit); minimisers on the continued ones.
+  ex.model = std::make_unique<energy::Model>(ref.mesh, ref.x, ex.scene.model, o.method != "verlet");
+  install_interrupt_handlers();
+  ProgressLine progress(a.quiet, a.verbose);
+  ex.result = solver::solve(*ex.model, ex.meshes->start, o, std::ref(progress));
+  return ex;
+}
+
+void print_outcome(const solver::Result& r, const std::string& dir) {
+  std::fprintf(stderr, "%s: %s (%s) after %ld iterations, %ld evaluations, %.2f s; |g|∞ = %.3e ε/µm%s%s\n",
+               r.method.c_str(), r.converged ? "converged" : "NOT CONVERGED", r.stop_reason.c_str(), r.iterations,
+               r.evaluations, r.wall_time, r.gnorm_inf, r.message.empty() ? "" : "; ", r.message.c_str());
+  std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
+}
+
+}  // namespace
+
+int run(const RunArgs& a) {
+  Execution ex = execute(a, a.solver);
+  const std::string dir = run_folder(ex.scene, a.out);
+  write_run(dir, ex.scene, *ex.model, ex.result, a.plot);
+  if (!a.quiet) print_outcome(ex.result, dir);
+  return run_exit_code(ex.result);
+}
+
+namespace {
+
+// RMS and largest vertex distance between two shapes on the same mesh after the best rigid
+// alignment of b onto a (Kabsch).
+std::pair<double, double> aligned_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  const int n = static_cast<int>(a.size() / 3);
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> A(a.data(), n, 3), B(b.data(), n, 3);
+  const Eigen::RowVector3d ca = A.colwise().mean(), cb = B.colwise().mean();
+  const Eigen::MatrixXd P = A.rowwise() - ca, Q = B.rowwise() - cb;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Q.transpose() * P, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() > 0 ? 1 : -1;
+  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  const Eigen::MatrixXd diff = (Q * R.transpose()) - P;
+  const Eigen::VectorXd d = diff.rowwise().norm();
+  return {std::sqrt(d.squaredNorm() / n), d.maxCoeff()};
+}
+
+}  // namespace
+
+int compare(const CompareArgs& a) {
+  std::vector<Execution> runs;
+  std::vector<nlohmann::json> summaries;
+  const config::Scene s = load(a.run.scene);
+  const std::string base = run_folder(s, a.run.out);
+  for (const std::string& method : {a.first, a.second}) {
+    runs.push_back(execute(a.run, method));
+    summaries.push_back(write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
+    if (interrupt_requested()) return kInterrupted;
+  }
+  const auto [rms, worst] = aligned_distance(runs[0].result.x, runs[1].result.x);
+  const auto &s0 = summaries[0], &s1 = summaries[1];
+  std::printf("%-22s %16s %16s %12s\n", "", a.first.c_str(), a.second.c_str(), "rel. diff");
+  double worst_rel = 0;
+  auto row = [&](const std::string& name, double x, double y, bool observable) {
+    const double rel = std::abs(y - x) / std::max(std::abs(x), 1e-300);
+    if (observable) worst_rel = std::max(worst_rel, rel);
+    std::printf("%-22s %16.8g %16.8g %12.2e\n", name.c_str(), x, y, rel);
+  };
+  row("energy [ε]", s0["energy"]["total"], s1["energy"]["total"], false);
+  for (const char* k : {"area", "volume", "reduced_volume", "delta_a", "delta_a_prime", "diameter", "h_min", "h_max",
+                        "asphericity"})
+    row(k, s0["measures"][k], s1["measures"][k], true);
+  std::printf("%-22s %16ld %16ld %12.1f×\n", "iterations", runs[0].result.iterations, runs[1].result.iterations,
+              double(runs[1].result.iterations) / std::max(runs[0].result.iterations, 1L));
+  std::printf("%-22s %16ld %16ld %12.1f×\n", "evaluations", runs[0].result.evaluations, runs[1].result.evaluations,
+              double(runs[1].result.evaluations) / std::max(runs[0].result.evaluations, 1L));
+  std::printf("%-22s %16.3f %16.3f %12.1f×\n", "wall time [s]", runs[0].result.wall_time, runs[1].result.wall_time,
+              runs[1].result.wall_time / std::max(runs[0].result.wall_time, 1e-9));
+  std::printf("shape distance after rigid alignment: RMS %.2f nm, max %.2f nm\n", rms * 1e3, worst * 1e3);
+  // The landscape has many nearly degenerate minima (MINIMISER_PROBE §5): sameness is judged by
+  // observables and shape distance, never bit-wise.
+  const bool same = worst_rel <= 1e-3 && rms <= 0.010;
+  std::printf("%s: observables agree to %.1e relative (limit 1e-3), RMS %.1f nm (limit 10 nm)\n",
+              same ? "SAME EQUILIBRIUM" : "DIFFERENT", worst_rel, rms * 1e3);
+  const nlohmann::json out = {{"first", a.first},      {"second", a.second},  {"rms_distance", rms},
+                              {"max_distance", worst}, {"worst_observable_rel", worst_rel}, {"same", same},
+                              {"units", "µm"}};
+  write_file_atomic(base + "/compare.json", out.dump(2) + "\n");
+  std::printf("run folders: %s/%s, %s/%s\n", base.c_str(), a.first.c_str(), base.c_str(), a.second.c_str());
+  const bool converged = runs[0].result.converged && runs[1].result.converged;
+  return !converged ? kNotConverged : same ? kOk : kCheckFailed;
+}
+
+}  // namespace rbc::app
