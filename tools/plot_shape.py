@@ -47,7 +47,7 @@ def main():
         ax.set_title(title)
     # Cross-section through the axis: the outline that shows dimples and cups.
     ax = fig.add_subplot(1, 3, 3)
-    band = np.abs(x[:, 1]) < 0.5 * np.median(np.abs(np.diff(np.sort(x[:, 0]))) + 0.15)
+    band = np.abs(x[:, 1]) < 0.15
     ax.scatter(x[band, 0], x[band, 2], c=curv[band], cmap="bwr", vmin=-lim, vmax=lim, s=6)
     ax.set_aspect("equal")
     ax.set_xlabel("x (µm)"), ax.set_ylabel("z (µm)")

@@ -25,6 +25,7 @@ solver::Options options_for(const config::Scene& s, const std::string& method) {
   o.precondition_every = s.solver.precondition_every;
   o.preconditioner = s.solver.preconditioner;
   o.constrain_delta_a = s.solver.constrain_delta_a;
+  o.ipopt_warm_start = s.solver.ipopt_warm_start;
   o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping, o.t_max = s.solver.t_max;
   o.record_every = o.method == "verlet" ? 100 : 1;
   return o;
@@ -81,8 +82,7 @@ Execution execute(const RunArgs& a, const std::string& method) {
                        ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
                        ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
   }
-  // The dynamics runs on the pure laws (its guard halves Δt at a limit); minimisers on the continued ones.
-  ex.model = std::make_unique<energy::Model>(ref.mesh, ref.x, ex.scene.model, o.method != "verlet");
+  ex.model = std::make_unique<energy::Model>(ref.mesh, ref.x, ex.scene.model, /*continued=*/true);
   install_interrupt_handlers();
   ProgressLine progress(a.quiet, a.verbose);
   ex.result = solver::solve(*ex.model, ex.meshes->start, o, std::ref(progress));

@@ -40,6 +40,7 @@ struct SolverSpec {
   int precondition_every = 20;   // iterations between preconditioner rebuilds
   std::string preconditioner = "vertex";  // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
   bool constrain_delta_a = false;  // ipopt: ΔA as a hard constraint too (bilayer couple)
+  bool ipopt_warm_start = true;    // ipopt: start from the L-BFGS penalty equilibrium
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 };
 

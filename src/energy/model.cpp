@@ -1,13 +1,14 @@
 #include "energy/model.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "util/error.h"
 
 namespace rbc::energy {
 
 Model::Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, const ModelParams& p, bool continued)
-    : mesh_(mesh), params_(p), geom_(mesh) {
+    : mesh_(mesh), reference_(reference_x.begin(), reference_x.end()), params_(p), continued_(continued), geom_(mesh) {
   const auto issues = validate(p);
   if (!issues.empty()) throw InputError(issues.front().key + ": " + issues.front().message);
   geometry::Geometry ref(mesh);
@@ -21,9 +22,16 @@ Model::Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, con
 }
 
 Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, int only_term) {
+  if (only_term >= static_cast<int>(terms_.size())) throw std::out_of_range("no such term");
+  return evaluate_masked(x, grad, only_term >= 0 ? 1u << only_term : ~0u);
+}
+
+Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> grad, unsigned mask) {
   Evaluation out;
   out.per_term.assign(terms_.size(), 0.0);
-  const unsigned needs = only_term >= 0 ? terms_.at(only_term)->needs() : needs_;
+  unsigned needs = 0;
+  for (std::size_t i = 0; i < terms_.size(); ++i)
+    if (mask & (1u << i)) needs |= terms_[i]->needs();
   geom_.update(x, needs | geometry::kVolume);
   const bool want_grad = !grad.empty();
   if (want_grad) {
@@ -33,7 +41,7 @@ Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, in
     adj_.dV = 0;
   }
   for (std::size_t i = 0; i < terms_.size(); ++i) {
-    if (only_term >= 0 && static_cast<int>(i) != only_term) continue;
+    if (!(mask & (1u << i))) continue;
     Violation v;
     out.per_term[i] = terms_[i]->evaluate(geom_, want_grad ? &adj_ : nullptr, &v);
     if (!std::isfinite(out.per_term[i]) && out.feasible) {
@@ -53,10 +61,12 @@ Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, in
 
 namespace rbc::energy {
 
-Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local) {
+Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local, unsigned mask) {
   geom_.update(x, needs_ | geometry::kVolume);
   RankOnes gn;
-  for (const auto& t : terms_) {
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    if (!(mask & (1u << i))) continue;
+    const auto& t = terms_[i];
     t->gauss_newton(geom_, local);
     std::vector<double> u(dimension());
     if (const double w = t->rank_one(geom_, u); w >= 0) {

@@ -24,6 +24,10 @@ class Model {
   /// continued = true gives the line-search-safe laws (C² continuation beyond p.continuation of each limit).
   Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, const ModelParams& p, bool continued);
 
+  /// The same model with the pure (continued = false) or continued laws.
+  Model with_continuation(bool continued) const { return Model(mesh_, reference_, params_, continued); }
+  bool continued() const { return continued_; }
+
   const std::vector<std::unique_ptr<Term>>& terms() const { return terms_; }
   const ModelParams& params() const { return params_; }
   const mesh::TriMesh& mesh() const { return mesh_; }
@@ -32,6 +36,8 @@ class Model {
   /// Energy at x; if grad is non-empty (size 3·#V) it is overwritten with ∇U.
   /// only_term ≥ 0 restricts the evaluation to that term (index into terms()).
   Evaluation evaluate(std::span<const double> x, std::span<double> grad = {}, int only_term = -1);
+  /// The same over the terms whose bit is set in `mask` (bit i: terms()[i]).
+  Evaluation evaluate_masked(std::span<const double> x, std::span<double> grad, unsigned mask);
 
   /// The Gauss–Newton approximation of ∇²U at x: the element terms' blocks go to `local`, and
   /// each global term gives one rank-one part w_k u_k u_kᵀ (u_k = ∇δ_k), returned. Shared by the
@@ -40,7 +46,7 @@ class Model {
     std::vector<std::vector<double>> u;
     std::vector<double> w;
   };
-  RankOnes gauss_newton(std::span<const double> x, BlockSink& local);
+  RankOnes gauss_newton(std::span<const double> x, BlockSink& local, unsigned mask = ~0u);
 
   /// The geometry of the last evaluation (for measures and diagnostics).
   const geometry::Geometry& geometry() const { return geom_; }
@@ -48,7 +54,9 @@ class Model {
 
  private:
   const mesh::TriMesh& mesh_;
+  std::vector<double> reference_;
   ModelParams params_;
+  bool continued_;
   std::vector<std::unique_ptr<Term>> terms_;
   unsigned needs_ = 0;
   geometry::Geometry geom_;

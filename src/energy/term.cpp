@@ -137,13 +137,24 @@ class GlobalTerm final : public Term {
   }
 
   double rank_one(const Geometry& g, std::span<double> u) const override {
+    measure_gradient(g, u);
+    for (double& v : u) v /= norm_;
+    return std::max(0.0, energy::evaluate(law_, delta(g)).d2u);
+  }
+
+  bool is_global() const override { return true; }
+  double measure_value(const Geometry& g) const override { return measure_.value(g); }
+  void measure_gradient(const Geometry& g, std::span<double> out) const override {
     Adjoint adj;
     adj.reset(g.mesh());
     AdjointSink sink{adj};
-    measure_.chain(g, 1.0 / norm_, sink);
-    std::fill(u.begin(), u.end(), 0.0);
-    g.backprop(adj, u);
-    return std::max(0.0, energy::evaluate(law_, delta(g)).d2u);
+    measure_.chain(g, 1.0, sink);
+    std::fill(out.begin(), out.end(), 0.0);
+    g.backprop(adj, out);
+  }
+  LawValue law_of_measure(double q) const override {
+    const LawValue v = energy::evaluate(law_, (q - target_) / norm_);
+    return {v.u, v.du / norm_, v.d2u / (norm_ * norm_)};
   }
   double kink_width() const override {
     if constexpr (requires { measure_.eps; }) return measure_.eps;

@@ -48,6 +48,12 @@ class Term {
   virtual void gauss_newton(const Geometry&, BlockSink&) const {}
   /// Global terms: writes u = ∇δ (3·#V) and returns the weight U″(δ) ≥ 0; element terms return −1.
   virtual double rank_one(const Geometry&, std::span<double>) const { return -1; }
+  /// Global terms, seen as U(Q) of their measure Q (so a solver can hold Q as a variable of its
+  /// own, as Ipopt does): Q(x), ∇Q (3·#V), and U with its first two derivatives in Q.
+  virtual bool is_global() const { return false; }
+  virtual double measure_value(const Geometry&) const { return 0; }
+  virtual void measure_gradient(const Geometry&, std::span<double>) const {}
+  virtual LawValue law_of_measure(double) const { return {}; }
   /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
   /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
   virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;

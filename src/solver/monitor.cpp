@@ -16,10 +16,10 @@ double inf_norm(const std::vector<double>& v) {
 Monitor::Monitor(energy::Model& model, const Options& options, const Progress& progress)
     : model_(model), options_(options), progress_(progress), geom_(model.mesh()) {}
 
-energy::Evaluation Monitor::evaluate(const std::vector<double>& x, std::vector<double>& g) {
+energy::Evaluation Monitor::evaluate(const std::vector<double>& x, std::vector<double>& g, unsigned mask) {
   ++evaluations_;
   g.resize(x.size());
-  return model_.evaluate(x, g);
+  return model_.evaluate_masked(x, g, mask);
 }
 
 double Monitor::elapsed() const {
@@ -72,7 +72,7 @@ void Monitor::finish(Result& r) {
   const energy::Evaluation e = model_.evaluate(r.x, g = std::vector<double>(r.x.size()));
   r.energy = e.total;
   r.per_term = e.per_term;
-  r.gnorm_inf = inf_norm(g);
+  if (!r.constrained) r.gnorm_inf = inf_norm(g);  // constrained: the Lagrangian's, set by the solver
   r.evaluations = evaluations_;
   r.wall_time = elapsed();
   if (!std::isfinite(r.energy) || !std::isfinite(r.gnorm_inf)) {

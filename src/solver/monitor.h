@@ -12,9 +12,11 @@ class Monitor {
  public:
   Monitor(energy::Model& model, const Options& options, const Progress& progress);
 
-  /// U and ∇U at x, counted.
-  energy::Evaluation evaluate(const std::vector<double>& x, std::vector<double>& g);
+  /// U and ∇U at x (over the terms in `mask`), counted.
+  energy::Evaluation evaluate(const std::vector<double>& x, std::vector<double>& g, unsigned mask = ~0u);
   long evaluations() const { return evaluations_; }
+  /// Counts evaluations made elsewhere (a warm-start phase) into this run's total.
+  void add_evaluations(long n) { evaluations_ += n; }
   double elapsed() const;
 
   /// Appends a history row (every options.record_every iterations, or when forced).

@@ -18,6 +18,7 @@ struct Options {
   double sigma = 1.0;            // shift of the Gauss–Newton preconditioner (ε/µm²)
   std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
   bool constrain_delta_a = false;
+  bool ipopt_warm_start = true;  // ipopt: start from the L-BFGS penalty equilibrium
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
   int record_every = 1;          // history row every N iterations (verlet: steps)
 };
@@ -47,13 +48,15 @@ struct Result {
   std::vector<HistoryRow> history;
   std::string message;  // solver-specific detail
   std::string method;
+  bool constrained = false;       // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
+  double constraint_violation = 0;
 };
 
 /// Called with each recorded history row (progress display).
 using Progress = std::function<void(const HistoryRow&)>;
 
-/// Runs options.method from x0. `model` must use the continued laws (line-search safe); verlet
-/// builds its guard from the pure laws itself. Never throws for non-convergence: the Result says.
+/// Runs options.method from x0. `model` should use the continued laws; the pure twin is made here
+/// for the methods that need it. Never throws for non-convergence: the Result says.
 Result solve(energy::Model& model, const std::vector<double>& x0, const Options& options, const Progress& progress);
 
 /// ‖v‖∞.
