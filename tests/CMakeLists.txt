@@ -12,8 +12,9 @@ add_executable(rbc_tests
   test_invariance.cpp
   test_sphere.cpp
   test_config.cpp
+  test_solvers.cpp
 )
-target_link_libraries(rbc_tests PRIVATE rbc_config GTest::gtest_main rbc_warnings)
+target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest_main rbc_warnings)
 target_compile_definitions(rbc_tests PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(rbc_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
@@ -41,6 +42,8 @@ rbc_cli_test(check_gradient_classic "all terms pass" ${RBC} check-gradient ${C}/
 add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
 set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRUE)
 rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
+rbc_cli_test(run_interrupted "interrupted cleanly after" ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh ${RBC} ${C}/discocyte.toml)
+rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")

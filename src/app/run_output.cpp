@@ -93,7 +93,10 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
             {"asphericity_inertia", m.asphericity_inertia},
             {"mean_length", m.mean_length},
             {"mean_area", m.mean_area},
-            {"mean_curvature", m.mean_curvature}}}};
+            {"mean_curvature", m.mean_curvature},
+            {"dimple_top", m.dimple_top},
+            {"dimple_bottom", m.dimple_bottom},
+            {"mirror_asymmetry", m.mirror_asymmetry}}}};
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model,

@@ -142,6 +142,33 @@ class GlobalTerm final : public Term {
     return std::max(0.0, energy::evaluate(law_, delta(g)).d2u);
   }
 
+  // The smoothed |θ| of the DIAD term adds U′·D0 l_j |θ_j|″_ϵ ∇θ_j∇θ_jᵀ per edge to ∇²U: large
+  // (∝ 1/ϵ) near θ = 0 and positive where ΔA′ > ΔA0′. Its positive part goes into the blocks.
+  void gauss_newton(const Geometry& g, BlockSink& out) const override {
+    if constexpr (requires { measure_.eps; }) {
+      if (measure_.eps <= 0) return;
+      const double c = energy::evaluate(law_, delta(g)).du / norm_;
+      if (c <= 0) return;
+      for (int j = 0; j < g.mesh().num_edges(); ++j) {
+        const double t = g.angle(j), e2 = measure_.eps * measure_.eps;
+        const double w = c * measure_.D0 * g.length(j) * e2 / std::pow(t * t + e2, 1.5);
+        if (w < 1e-12) continue;
+        double k[12];
+        g.angle_gradient(j, k);
+        const mesh::Edge& E = g.mesh().edges()[j];
+        const int v[4] = {E.v1, E.v2, E.w3, E.w4};
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) {
+            if (v[a] < v[b]) continue;
+            double block[9];
+            for (int i = 0; i < 3; ++i)
+              for (int jj = 0; jj < 3; ++jj) block[3 * i + jj] = w * k[3 * a + i] * k[3 * b + jj];
+            out.add(v[a], v[b], block);
+          }
+      }
+    }
+  }
+
   bool is_global() const override { return true; }
   double measure_value(const Geometry& g) const override { return measure_.value(g); }
   void measure_gradient(const Geometry& g, std::span<double> out) const override {

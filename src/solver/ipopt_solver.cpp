@@ -67,7 +67,7 @@ class MembraneNlp final : public Ipopt::TNLP {
  public:
   MembraneNlp(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon, Result& r)
       : model_(model), x0_(x0), o_(o), mon_(mon), r_(r), nx_(static_cast<Index>(x0.size())), pattern_(model.mesh()),
-        geom_(model.mesh()) {
+        geom_(model.mesh()), last_finite_(x0) {
     const auto& p = model.params();
     hard_ = {{energy::Property::TotalArea, p.A0}, {energy::Property::Volume, p.V0}};
     if (o.constrain_delta_a) hard_.push_back({energy::Property::Ddad, p.dA0});
@@ -76,7 +76,7 @@ class MembraneNlp final : public Ipopt::TNLP {
       bool hard = false;
       for (const auto& c : hard_) hard |= c.property == t.property();
       if (!t.is_global()) element_mask_ |= 1u << i;
-      else if (!hard) lifted_.push_back(&t);
+      else if (!hard) lifted_.push_back(&t), lifted_mask_ |= 1u << i;
     }
   }
 
@@ -148,7 +148,8 @@ class MembraneNlp final : public Ipopt::TNLP {
     }
     std::fill(values, values + nh, 0.0);
     HessianSink sink(pattern_, values, obj_factor);
-    model_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_);
+    // The lifted terms add their own sparse curvature (DIAD smoothing) through the same blocks.
+    model_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_ | lifted_mask_);
     for (std::size_t k = 0; k < lifted_.size(); ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
     return true;
@@ -169,6 +170,13 @@ class MembraneNlp final : public Ipopt::TNLP {
                          const Number* g, const Number* lambda, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     r_.x.assign(z, z + nx_);
+    objective(z);
+    if (!std::isfinite(f_)) {  // Ipopt may end on a trial point past a limit: keep the last finite one
+      r_.x = last_finite_;
+      r_.message = "final Ipopt point outside a limit; reporting the last finite iterate. ";
+      r_.gnorm_inf = INFINITY;
+      return;
+    }
     // ‖∇f + Jᵀλ‖∞ over all variables, and the largest constraint violation, in our own units.
     std::vector<double> grad(n), jac(static_cast<std::size_t>(m) * nx_ + lifted_.size());
     std::vector<Index> rows(jac.size()), cols(jac.size());
@@ -192,6 +200,7 @@ class MembraneNlp final : public Ipopt::TNLP {
     f_ = mon_.evaluate(x_, g_, element_mask_).total;
     for (std::size_t k = 0; k < lifted_.size(); ++k) f_ += lifted_[k]->law_of_measure(s_[k]).u;
     have_f_ = true;
+    if (std::isfinite(f_)) last_finite_ = x_;
   }
   void update(const Number* z) { geom_.update(std::span<const double>(z, nx_), geometry::kAngles | geometry::kVolume); }
   double value(energy::Property p) const {
@@ -221,8 +230,8 @@ class MembraneNlp final : public Ipopt::TNLP {
   geometry::Geometry geom_;
   std::vector<Constraint> hard_;
   std::vector<const energy::Term*> lifted_;
-  unsigned element_mask_ = 0;
-  std::vector<double> x_, s_, g_;
+  unsigned element_mask_ = 0, lifted_mask_ = 0;
+  std::vector<double> x_, s_, g_, last_finite_;
   double f_ = 0;
   bool have_f_ = false;
   Index iterations_ = 0;
@@ -254,7 +263,9 @@ Result ipopt(energy::Model& model, const std::vector<double>& x0, const Options&
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
   if (r.x.empty()) r.x = x0;
   r.iterations = nlp->iterations();
-  if (status == Ipopt::Solve_Succeeded) {
+  // One stopping rule for every solver: our own ‖∇L‖∞ ≤ gtol with the constraints met, whatever
+  // Ipopt's status says (it also stops at "acceptable" points).
+  if (r.stop_reason.empty() && r.gnorm_inf <= o.gtol && r.constraint_violation <= 1e-8) {
     r.converged = true;
     r.stop_reason = "gradient";
   } else if (r.stop_reason.empty()) {

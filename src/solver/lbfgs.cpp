@@ -60,6 +60,11 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
   const double max_step = 0.5 * mean_edge_length(model, x);
   std::deque<Pair> mem;
   long iter = 0;
+  // Stall: no decrease of U beyond round-off for this many iterations while |∇U| stays large,
+  // the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6).
+  constexpr int kStallIterations = 200;
+  double best = e.total;
+  long best_iter = 0;
   mon.record(iter, mon.elapsed(), x, e, g, true);
   while (true) {
     if (inf_norm(g) <= o.gtol) {
@@ -68,6 +73,13 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
       break;
     }
     if (mon.must_stop(r)) break;
+    if (e.total < best - 1e-12 * std::abs(best)) best = e.total, best_iter = iter;
+    if (iter - best_iter > kStallIterations) {
+      r.stop_reason = "stalled";
+      r.message = "no energy decrease in " + std::to_string(kStallIterations) +
+                  " iterations with |g|inf far above gtol: a non-smooth trap (see pinned_edges; model.diad_smoothing helps)";
+      break;
+    }
     if (iter > 0 && iter % o.precondition_every == 0) {
       P.rebuild(x);
       ++r.factorizations;

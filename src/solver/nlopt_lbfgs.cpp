@@ -11,6 +11,7 @@ struct Context {
   const Options& o;
   nlopt::opt* opt;
   Result& r;
+  double scale;  // NLopt sees U/scale
   std::vector<double> x, g, best_x;
   double best_f = INFINITY;
   long calls = 0;
@@ -21,7 +22,8 @@ double objective(unsigned n, const double* xp, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   c.x.assign(xp, xp + n);
   const energy::Evaluation e = c.mon.evaluate(c.x, c.g);
-  if (grad) std::copy(c.g.begin(), c.g.end(), grad);
+  if (grad)
+    for (unsigned i = 0; i < n; ++i) grad[i] = c.g[i] / c.scale;
   ++c.calls;
   if (e.total < c.best_f) {
     if (!c.best_x.empty()) c.r.x_previous = c.best_x;
@@ -37,33 +39,55 @@ double objective(unsigned n, const double* xp, double* grad, void* data) {
   } else if (c.mon.must_stop(c.r)) {
     c.opt->force_stop();
   }
-  return std::isfinite(e.total) ? e.total : 1e300;
+  return std::isfinite(e.total) ? e.total / c.scale : 1e300;
 }
 
 }  // namespace
 
-Result nlopt_lbfgs(energy::Model&, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+Result nlopt_lbfgs(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
   Result r;
   nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x0.size()));
-  Context c{mon, o, &opt, r, {}, {}, {}};
+  // Luksan's L-BFGS takes a unit first step along −∇f. On the stress-free state (|∇U|∞ ~ 4e3 ε/µm)
+  // that lands at U ~ 1e27 and its line search gives up after 12 trials. Dividing U by a constant
+  // (the minimiser is unchanged; later steps are scale-invariant) makes the first step move no
+  // vertex by more than a tenth of a mean edge.
+  std::vector<double> g0(x0.size());
+  model.evaluate(x0, g0);
+  geometry::Geometry geo(model.mesh());
+  geo.update(x0, geometry::kLengths);
+  double lbar = 0;
+  for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += geo.length(j) / model.mesh().num_edges();
+  const double scale = std::max(1.0, inf_norm(g0) / (0.1 * lbar));
+  Context c{mon, o, &opt, r, scale, {}, {}, {}};
   opt.set_min_objective(objective, &c);
   opt.set_vector_storage(o.memory);
   opt.set_ftol_rel(0);
   opt.set_xtol_rel(0);
   opt.set_maxeval(static_cast<int>(std::min<long>(o.max_evaluations, 2000000000L)));
+  // LD_LBFGS ends every run short of our gradient test as "failure" (round-off in its line search,
+  // DEPS.md §4), with x still usable; like a user would, restart from the best point while that helps.
   std::vector<double> x = x0;
-  double f = 0;
-  try {
-    const nlopt::result res = opt.optimize(x, f);
-    if (r.stop_reason.empty()) r.stop_reason = res == nlopt::MAXEVAL_REACHED ? "max_evaluations" : "solver_error";
-  } catch (const nlopt::forced_stop&) {
-    // ours: converged, interrupted or out of budget (stop_reason already set)
-  } catch (const std::exception& ex) {
-    if (r.stop_reason.empty()) {
-      r.stop_reason = "solver_error";
+  int restarts = 0;
+  for (double before = INFINITY; r.stop_reason.empty(); ++restarts) {
+    double f = 0;
+    try {
+      const nlopt::result res = opt.optimize(x, f);
+      if (res == nlopt::MAXEVAL_REACHED) r.stop_reason = "max_evaluations";
+    } catch (const nlopt::forced_stop&) {
+      // ours: converged, interrupted or out of budget (stop_reason already set)
+    } catch (const std::exception& ex) {
       r.message = std::string("NLopt: ") + ex.what();
     }
+    if (!r.stop_reason.empty()) break;
+    if ((restarts > 0 && !(c.best_f < before - 1e-12 * std::abs(before))) || restarts >= 50) {
+      r.stop_reason = "solver_error";
+      r.message += " (no progress after " + std::to_string(restarts) + " restarts)";
+      break;
+    }
+    before = c.best_f;
+    x = c.best_x;
   }
+  if (restarts > 0) r.message += (r.message.empty() ? "" : "; ") + std::to_string(restarts) + " restarts";
   r.x = c.best_x.empty() ? x0 : c.best_x;
   r.iterations = c.calls;
   return r;

@@ -13,7 +13,7 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   double t = 0, dt = o.dt;
   const double m = o.mass, mu = o.damping;
   long step = 0;
-  int halvings = 0;
+  int halvings = 0, consecutive = 0, good = 0;
   mon.record(step, t, x, e, g, true);
   while (true) {
     if (inf_norm(g) <= o.gtol) {
@@ -35,13 +35,18 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
     const energy::Evaluation en = mon.evaluate(xn, gn);
     if (!en.feasible || !std::isfinite(en.total)) {
       dt *= 0.5;
-      if (++halvings > 30) {
+      ++halvings;
+      good = 0;
+      if (++consecutive > 30) {
         r.stop_reason = "solver_error";
-        r.message = "time step halved 30 times at a limit (" + en.violation.term + ")";
+        r.message = "time step halved 30 times in a row at a limit (" + en.violation.term + ")";
         break;
       }
       continue;
     }
+    consecutive = 0;
+    // After a run of good steps the time step grows back towards its nominal value.
+    if (dt < o.dt && ++good >= 20) dt = std::min(o.dt, 2 * dt), good = 0;
     // 4: second half kick, the drag implicit.
     for (std::size_t i = 0; i < n; ++i) v[i] = (vh[i] + dt / (2 * m) * -gn[i]) / (1 + mu * dt / (2 * m));
     r.x_previous = x;

@@ -1,0 +1,113 @@
+// Solvers on small meshes (seconds): agreement, monotone descent, refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "config/scene.h"
+#include "config/scene_mesh.h"
+#include "geometry/measures.h"
+#include "mesh/shapes.h"
+#include "solver/solver.h"
+
+using namespace rbc;
+
+namespace {
+
+struct Solved {
+  solver::Result r;
+  geometry::ShapeMeasures m;
+};
+
+Solved solve(const std::vector<std::string>& overrides, const std::string& method) {
+  const auto s = config::default_scene(overrides);
+  static std::vector<std::unique_ptr<config::SceneMeshes>> keep;  // the model refers to the mesh
+  keep.push_back(std::make_unique<config::SceneMeshes>(config::build_meshes(s)));
+  const auto& m = *keep.back();
+  energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  solver::Options o;
+  o.method = method;
+  o.gtol = s.solver.gtol;
+  Solved out{solver::solve(model, m.start, o, nullptr), {}};
+  geometry::Geometry g(m.reference.mesh);
+  g.update(out.r.x, geometry::kAngles | geometry::kVolume);
+  out.m = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  return out;
+}
+
+const std::vector<std::string> kSmallDiscocyte = {"mesh.level=3"};
+
+TEST(Solvers, PreconditionedLbfgsFindsTheSymmetricBiconcaveDiscocyte) {
+  const Solved s = solve(kSmallDiscocyte, "lbfgs");
+  EXPECT_TRUE(s.r.converged) << s.r.stop_reason;
+  EXPECT_LE(s.r.gnorm_inf, 3e-4);
+  EXPECT_LT(s.r.evaluations, 300);
+  EXPECT_NEAR(s.m.area, 140, 0.7);
+  EXPECT_NEAR(s.m.volume, 93.48, 0.94);
+  EXPECT_NEAR(s.m.delta_a, 0.172, 0.02 * 0.172);
+  EXPECT_NEAR(s.m.delta_a_prime, 0.254, 0.02 * 0.254);
+  EXPECT_GT(s.m.dimple_top, 0.3);  // both faces concave
+  EXPECT_GT(s.m.dimple_bottom, 0.3);
+  EXPECT_LT(s.m.mirror_asymmetry, 0.02);
+  EXPECT_LT(s.r.worst_limit_fraction, 0.98);
+}
+
+TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {
+  const Solved s = solve(kSmallDiscocyte, "lbfgs");
+  ASSERT_GT(s.r.history.size(), 10u);
+  for (std::size_t i = 1; i < s.r.history.size(); ++i)
+    EXPECT_LE(s.r.history[i].energy, s.r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
+}
+
+TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
+  const Solved a = solve(kSmallDiscocyte, "lbfgs");
+  // Plain NLopt stops at its round-off floor (|g| ~ 1e-3 here, MINIMISER_PROBE §2) but at the
+  // same shape; Ipopt holds A = A0 and V = V0 exactly, a slightly different equilibrium.
+  const Solved b = solve(kSmallDiscocyte, "nlopt");
+  EXPECT_LT(b.r.gnorm_inf, 3e-3);
+  for (auto [x, y] : {std::pair{a.m.area, b.m.area}, {a.m.volume, b.m.volume}, {a.m.delta_a, b.m.delta_a},
+                      {a.m.delta_a_prime, b.m.delta_a_prime}})
+    EXPECT_NEAR(y / x, 1, 1e-3);
+  EXPECT_NEAR(b.m.diameter / a.m.diameter, 1, 2e-3);
+  const Solved c = solve(kSmallDiscocyte, "ipopt");
+  EXPECT_TRUE(c.r.converged) << c.r.stop_reason << " " << c.r.message;
+  EXPECT_NEAR(c.m.area, 140, 1e-7);
+  EXPECT_NEAR(c.m.volume, 93.48, 1e-7);
+  EXPECT_NEAR(c.m.delta_a / a.m.delta_a, 1, 2e-3);
+  EXPECT_NEAR(c.m.delta_a_prime / a.m.delta_a_prime, 1, 2e-3);
+  EXPECT_NEAR(c.m.diameter / a.m.diameter, 1, 2e-3);
+}
+
+TEST(Solvers, LbfgsAndNloptAgreeOnASphereDeflatedToVPointEight) {
+  // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume; DIAD smoothed (ϵ = 1e-3):
+  // from a sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6).
+  const std::vector<std::string> v08 = {"mesh.source=sphere",       "mesh.level=3",  "targets.V0=124.61",
+                                        "targets.dA0=0.1678",       "targets.dA0_prime=0.1678",
+                                        "model.diad_smoothing=1e-3", "start.perturb=0.002"};
+  const Solved a = solve(v08, "lbfgs"), b = solve(v08, "nlopt");
+  EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
+  EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);
+  EXPECT_NEAR(b.r.energy / a.r.energy, 1, 1e-6);
+  EXPECT_NEAR(b.m.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-3);
+}
+
+TEST(Solvers, VerletRelaxesTowardsTheLbfgsMinimum) {
+  // The dynamics from a slightly perturbed L-BFGS minimum returns to the same observables.
+  const Solved a = solve(kSmallDiscocyte, "lbfgs");
+  const auto s = config::default_scene(kSmallDiscocyte);
+  const auto m = config::build_meshes(s);
+  energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  std::vector<double> x = a.r.x;
+  mesh::perturb(x, 0.005, 9);
+  solver::Options o;
+  o.method = "verlet";
+  o.max_evaluations = 40000;
+  o.gtol = 1e-2;
+  const solver::Result r = solver::solve(model, x, o, nullptr);
+  EXPECT_TRUE(r.converged) << r.stop_reason << " " << r.message;
+  geometry::Geometry g(m.reference.mesh);
+  g.update(r.x, geometry::kAngles | geometry::kVolume);
+  EXPECT_NEAR(g.volume() / a.m.volume, 1, 1e-3);
+  EXPECT_NEAR(g.delta_a_prime(0.002, 0) / a.m.delta_a_prime, 1, 2e-3);
+}
+
+}  // namespace
