@@ -60,10 +60,9 @@ TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {
 
 TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
   const Solved a = solve(kSmallDiscocyte, "lbfgs");
-  // Plain NLopt stops at its round-off floor (|g| ~ 1e-3 here, MINIMISER_PROBE §2) but at the
-  // same shape; Ipopt holds A = A0 and V = V0 exactly, a slightly different equilibrium.
+  // Ipopt holds A = A0 and V = V0 exactly: a slightly different equilibrium, same ADE state.
   const Solved b = solve(kSmallDiscocyte, "nlopt");
-  EXPECT_LT(b.r.gnorm_inf, 3e-3);
+  EXPECT_TRUE(b.r.converged) << b.r.stop_reason << " " << b.r.message;
   for (auto [x, y] : {std::pair{a.m.area, b.m.area}, {a.m.volume, b.m.volume}, {a.m.delta_a, b.m.delta_a},
                       {a.m.delta_a_prime, b.m.delta_a_prime}})
     EXPECT_NEAR(y / x, 1, 1e-3);

@@ -60,25 +60,23 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
   const double max_step = 0.5 * mean_edge_length(model, x);
   std::deque<Pair> mem;
   long iter = 0;
-  // Stall: no decrease of U beyond round-off for this many iterations while |∇U| stays large,
-  // the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6).
+  // Stall: U falls by less than 1e-5 (relative) over 200 iterations while ‖∇U‖∞ stays above
+  // 100·gtol: the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6). A run that
+  // converges needs ~100–200 iterations in all; one in the trap crawls on for 10⁵ evaluations.
   constexpr int kStallIterations = 200;
-  double best = e.total;
-  long best_iter = 0;
+  double window_start = e.total;
   mon.record(iter, mon.elapsed(), x, e, g, true);
   while (true) {
-    if (inf_norm(g) <= o.gtol) {
-      r.converged = true;
-      r.stop_reason = "gradient";
-      break;
-    }
-    if (mon.must_stop(r)) break;
-    if (e.total < best - 1e-12 * std::abs(best)) best = e.total, best_iter = iter;
-    if (iter - best_iter > kStallIterations) {
-      r.stop_reason = "stalled";
-      r.message = "no energy decrease in " + std::to_string(kStallIterations) +
-                  " iterations with |g|inf far above gtol: a non-smooth trap (see pinned_edges; model.diad_smoothing helps)";
-      break;
+    if (mon.done(g, r)) break;
+    if (iter > 0 && iter % kStallIterations == 0) {
+      if (window_start - e.total < 1e-5 * std::abs(e.total) && inf_norm(g) > 100 * o.gtol) {
+        r.stop_reason = "stalled";
+        r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
+                    " iterations with |g|inf above 100 gtol: a non-smooth trap (see pinned_edges; try "
+                    "solver.preconditioner = \"full\" or model.diad_smoothing)";
+        break;
+      }
+      window_start = e.total;
     }
     if (iter > 0 && iter % o.precondition_every == 0) {
       P.rebuild(x);

@@ -67,6 +67,15 @@ bool Monitor::must_stop(Result& r) const {
   return true;
 }
 
+bool Monitor::done(const std::vector<double>& g, Result& r) const {
+  if (inf_norm(g) <= options_.gtol) {
+    r.converged = true;
+    r.stop_reason = "gradient";
+    return true;
+  }
+  return must_stop(r);
+}
+
 void Monitor::finish(Result& r) {
   std::vector<double> g;
   const energy::Evaluation e = model_.evaluate(r.x, g = std::vector<double>(r.x.size()));

@@ -24,6 +24,9 @@ class Monitor {
               const std::vector<double>& g, bool force = false);
   /// Sets r.stop_reason and returns true if the run must stop for a reason other than convergence.
   bool must_stop(Result& r) const;
+  /// The common stopping rule at the top of an iteration: converged (‖g‖∞ ≤ gtol), interrupted or
+  /// out of budget. Sets r.converged / r.stop_reason and returns true to stop.
+  bool done(const std::vector<double>& g, Result& r) const;
 
   /// Fills the common fields of r from the final state (x, x_previous already in r).
   void finish(Result& r);

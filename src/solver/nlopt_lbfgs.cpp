@@ -66,6 +66,8 @@ Result nlopt_lbfgs(energy::Model& model, const std::vector<double>& x0, const Op
   opt.set_maxeval(static_cast<int>(std::min<long>(o.max_evaluations, 2000000000L)));
   // LD_LBFGS ends every run short of our gradient test as "failure" (round-off in its line search,
   // DEPS.md §4), with x still usable; like a user would, restart from the best point while that helps.
+  // Restarts run unscaled: near the minimum a scaled gradient falls below Luksan's absolute
+  // thresholds, and the first step is no longer a danger there.
   std::vector<double> x = x0;
   int restarts = 0;
   for (double before = INFINITY; r.stop_reason.empty(); ++restarts) {
@@ -86,6 +88,7 @@ Result nlopt_lbfgs(energy::Model& model, const std::vector<double>& x0, const Op
     }
     before = c.best_f;
     x = c.best_x;
+    c.scale = 1.0;
   }
   if (restarts > 0) r.message += (r.message.empty() ? "" : "; ") + std::to_string(restarts) + " restarts";
   r.x = c.best_x.empty() ? x0 : c.best_x;

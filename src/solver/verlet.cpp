@@ -16,12 +16,7 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   int halvings = 0, consecutive = 0, good = 0;
   mon.record(step, t, x, e, g, true);
   while (true) {
-    if (inf_norm(g) <= o.gtol) {
-      r.converged = true;
-      r.stop_reason = "gradient";
-      break;
-    }
-    if (mon.must_stop(r)) break;
+    if (mon.done(g, r)) break;
     if (t >= o.t_max) {
       r.stop_reason = "t_max";
       break;
