@@ -1,5 +1,6 @@
 #include "solver/monitor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/measures.h"
@@ -28,7 +29,12 @@ double Monitor::elapsed() const {
 
 HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& x, const energy::Evaluation& e,
                         const std::vector<double>& g) {
-  geom_.update(x, geometry::kAngles | geometry::kVolume);
+  // Every solver records right after evaluating x, so the model's geometry is current; it is
+  // recomputed here only when the model's terms did not need angles.
+  const auto gx = model_.geometry().x();
+  const bool reuse = (model_.needs() & geometry::kAngles) && gx.size() == x.size() && std::equal(gx.begin(), gx.end(), x.begin());
+  if (!reuse) geom_.update(x, geometry::kAngles | geometry::kVolume);
+  const geometry::Geometry& geom_now = reuse ? model_.geometry() : geom_;
   HistoryRow r;
   r.iteration = iteration;
   r.evaluations = evaluations_;
@@ -36,15 +42,15 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   r.energy = e.total;
   r.per_term = e.per_term;
   r.gnorm_inf = inf_norm(g);
-  r.area = geom_.total_area();
-  r.volume = geom_.volume();
+  r.area = geom_now.total_area();
+  r.volume = geom_now.volume();
   const auto& p = model_.params();
-  r.delta_a = geom_.delta_a(p.D0);
-  r.delta_a_prime = geom_.delta_a_prime(p.D0, p.diad_smoothing);
+  r.delta_a = geom_now.delta_a(p.D0);
+  r.delta_a_prime = geom_now.delta_a_prime(p.D0, p.diad_smoothing);
   const int ne = model_.mesh().num_edges();
   for (int j = 0; j < ne; ++j) {
-    r.mean_length += geom_.length(j) / ne;
-    r.mean_curvature += geom_.angle(j) * geom_.length(j) / geom_.edge_area(j) / ne;
+    r.mean_length += geom_now.length(j) / ne;
+    r.mean_curvature += geom_now.angle(j) * geom_now.length(j) / geom_now.edge_area(j) / ne;
   }
   r.mean_area = r.area / model_.mesh().num_faces();
   r.asphericity = geometry::asphericity(x);
