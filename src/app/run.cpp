@@ -139,16 +139,19 @@ int compare(const CompareArgs& a) {
   const auto [rms, worst] = aligned_distance(runs[0].result.x, runs[1].result.x);
   const auto &s0 = summaries[0], &s1 = summaries[1];
   std::printf("%-22s %16s %16s %12s\n", "", a.first.c_str(), a.second.c_str(), "rel. diff");
-  double worst_rel = 0;
-  auto row = [&](const std::string& name, double x, double y, bool observable) {
+  // Global observables are judged relatively (1e-3); thicknesses, which move by a few nm between
+  // the nearly degenerate minima, absolutely (10 nm, the scale of the RMS criterion).
+  double worst_rel = 0, worst_thickness = 0;
+  auto row = [&](const std::string& name, double x, double y, int kind) {
     const double rel = std::abs(y - x) / std::max(std::abs(x), 1e-300);
-    if (observable) worst_rel = std::max(worst_rel, rel);
+    if (kind == 1) worst_rel = std::max(worst_rel, rel);
+    if (kind == 2) worst_thickness = std::max(worst_thickness, std::abs(y - x));
     std::printf("%-22s %16.8g %16.8g %12.2e\n", name.c_str(), x, y, rel);
   };
-  row("energy [ε]", s0["energy"]["total"], s1["energy"]["total"], false);
-  for (const char* k : {"area", "volume", "reduced_volume", "delta_a", "delta_a_prime", "diameter", "h_min", "h_max",
-                        "asphericity"})
-    row(k, s0["measures"][k], s1["measures"][k], true);
+  row("energy [ε]", s0["energy"]["total"], s1["energy"]["total"], 0);
+  for (const char* k : {"area", "volume", "reduced_volume", "delta_a", "delta_a_prime", "diameter", "asphericity"})
+    row(k, s0["measures"][k], s1["measures"][k], 1);
+  for (const char* k : {"h_min", "h_max"}) row(k, s0["measures"][k], s1["measures"][k], 2);
   std::printf("%-22s %16ld %16ld %12.1f×\n", "iterations", runs[0].result.iterations, runs[1].result.iterations,
               double(runs[1].result.iterations) / std::max(runs[0].result.iterations, 1L));
   std::printf("%-22s %16ld %16ld %12.1f×\n", "evaluations", runs[0].result.evaluations, runs[1].result.evaluations,
@@ -158,11 +161,17 @@ int compare(const CompareArgs& a) {
   std::printf("shape distance after rigid alignment: RMS %.2f nm, max %.2f nm\n", rms * 1e3, worst * 1e3);
   // The landscape has many nearly degenerate minima (MINIMISER_PROBE §5): sameness is judged by
   // observables and shape distance, never bit-wise.
-  const bool same = worst_rel <= 1e-3 && rms <= 0.010;
-  std::printf("%s: observables agree to %.1e relative (limit 1e-3), RMS %.1f nm (limit 10 nm)\n",
-              same ? "SAME EQUILIBRIUM" : "DIFFERENT", worst_rel, rms * 1e3);
-  const nlohmann::json out = {{"first", a.first},      {"second", a.second},  {"rms_distance", rms},
-                              {"max_distance", worst}, {"worst_observable_rel", worst_rel}, {"same", same},
+  const bool same = worst_rel <= 1e-3 && worst_thickness <= 0.010 && rms <= 0.010;
+  std::printf("%s: observables agree to %.1e relative (limit 1e-3), thicknesses to %.1f nm (limit 10 nm), "
+              "RMS %.1f nm (limit 10 nm); never judged bit-wise (nearly degenerate minima)\n",
+              same ? "SAME EQUILIBRIUM" : "DIFFERENT", worst_rel, worst_thickness * 1e3, rms * 1e3);
+  const nlohmann::json out = {{"first", a.first},
+                              {"second", a.second},
+                              {"rms_distance", rms},
+                              {"max_distance", worst},
+                              {"worst_observable_rel", worst_rel},
+                              {"worst_thickness_difference", worst_thickness},
+                              {"same", same},
                               {"units", "µm"}};
   write_file_atomic(base + "/compare.json", out.dump(2) + "\n");
   std::printf("run folders: %s/%s, %s/%s\n", base.c_str(), a.first.c_str(), base.c_str(), a.second.c_str());
