@@ -1,7 +1,6 @@
 #include "solver/preconditioner.h"
 
 #include <algorithm>
-#include <chrono>
 
 namespace rbc::solver {
 namespace {
@@ -57,7 +56,6 @@ Preconditioner::Preconditioner(energy::Model& model, double sigma, Preconditione
 }
 
 bool Preconditioner::rebuild(const std::vector<double>& x) {
-  const auto start = std::chrono::steady_clock::now();
   const int n = model_.dimension();
   energy::Model::RankOnes gn;
   if (kind_ == PreconditionerKind::Vertex) {
@@ -93,7 +91,6 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     small_ = Eigen::MatrixXd::Identity(k, k) + w_.asDiagonal() * (U_.transpose() * Z_);
     small_lu_.compute(small_);
   }
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return ready_;
 }
 

@@ -23,7 +23,6 @@ class Preconditioner {
   bool rebuild(const std::vector<double>& x);
   /// out = P⁻¹ v.
   void apply(const std::vector<double>& v, std::vector<double>& out) const;
-  double last_build_seconds() const { return build_seconds_; }
 
  private:
   void solve_base(const std::vector<double>& v, std::vector<double>& out) const;  // B⁻¹ v
@@ -38,7 +37,6 @@ class Preconditioner {
   Eigen::MatrixXd small_;     // I + W UᵀZ, factorised below
   Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
   bool ready_ = false;
-  double build_seconds_ = 0;
 };
 
 }  // namespace rbc::solver
