@@ -7,6 +7,7 @@
 #include "config/scene_mesh.h"
 #include "geometry/measures.h"
 #include "mesh/shapes.h"
+#include "solver/preconditioner.h"
 #include "solver/solver.h"
 
 using namespace rbc;
@@ -49,6 +50,24 @@ TEST(Solvers, PreconditionedLbfgsFindsTheSymmetricBiconcaveDiscocyte) {
   EXPECT_GT(s.m.dimple_bottom, 0.3);
   EXPECT_LT(s.m.mirror_asymmetry, 0.02);
   EXPECT_LT(s.r.worst_limit_fraction, 0.98);
+}
+
+TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
+  const auto s = config::default_scene(kSmallDiscocyte);
+  const auto m = config::build_meshes(s);
+  energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  for (auto kind : {solver::PreconditionerKind::Vertex, solver::PreconditionerKind::Full}) {
+    solver::Preconditioner P(model, 1.0, kind);
+    ASSERT_TRUE(P.rebuild(m.start));
+    std::vector<double> a(model.dimension()), b(model.dimension()), pa, pb;
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = std::sin(1.3 * i), b[i] = std::cos(0.7 * i);
+    P.apply(a, pa);
+    P.apply(b, pb);
+    double apb = 0, bpa = 0, apa = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) apb += a[i] * pb[i], bpa += b[i] * pa[i], apa += a[i] * pa[i];
+    EXPECT_NEAR(apb, bpa, 1e-10 * std::abs(apb));
+    EXPECT_GT(apa, 0);
+  }
 }
 
 TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {

@@ -16,20 +16,33 @@ class TripletSink final : public energy::BlockSink {
   }
 };
 
-// Vertex mode: trace/3 of each block, accumulated in place into a matrix whose (lower) pattern
-// was fixed once: every vertex pair sharing an edge, a face or a hinge.
+// Vertex mode: trace/3 of each block, accumulated in place into a matrix whose (lower) pattern is
+// fixed once: the vertices and edges (the 1-ring). A hinge also couples its two wing vertices,
+// which share no edge; keeping those 2-ring entries fills the LDLᵀ factor tenfold (206 k against
+// ~20 k non-zeros at 2562 vertices). So they are dropped and their magnitude is added to both
+// diagonals: [|m| −m; −m |m|] is positive semi-definite, so the result still dominates the
+// Gauss–Newton matrix and stays positive definite.
 class VertexSink final : public energy::BlockSink {
  public:
   explicit VertexSink(Eigen::SparseMatrix<double>& K) : K_(K) {}
   void add(int a, int b, const double* m) override {
-    // Column b holds rows ≥ b, sorted; the pattern has every pair an element can couple.
-    const int* rows = K_.innerIndexPtr();
-    const int begin = K_.outerIndexPtr()[b], end = K_.outerIndexPtr()[b + 1];
-    const int k = static_cast<int>(std::lower_bound(rows + begin, rows + end, a) - rows);
-    K_.valuePtr()[k] += (m[0] + m[4] + m[8]) / 3.0;
+    const double v = (m[0] + m[4] + m[8]) / 3.0;
+    if (double* entry = find(a, b)) {
+      *entry += v;
+    } else {
+      *find(a, a) += std::abs(v);
+      *find(b, b) += std::abs(v);
+    }
   }
 
  private:
+  // Column b holds rows ≥ b, sorted.
+  double* find(int a, int b) {
+    const int* rows = K_.innerIndexPtr();
+    const int begin = K_.outerIndexPtr()[b], end = K_.outerIndexPtr()[b + 1];
+    const int* k = std::lower_bound(rows + begin, rows + end, a);
+    return k != rows + end && *k == a ? &K_.valuePtr()[k - rows] : nullptr;
+  }
   Eigen::SparseMatrix<double>& K_;
 };
 
@@ -37,11 +50,7 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
   std::vector<Eigen::Triplet<double>> t;
   auto pair = [&t](int a, int b) { t.emplace_back(std::max(a, b), std::min(a, b), 0.0); };
   for (int v = 0; v < mesh.num_vertices(); ++v) pair(v, v);
-  for (const mesh::Edge& e : mesh.edges()) {
-    const int h[4] = {e.v1, e.v2, e.w3, e.w4};
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < i; ++j) pair(h[i], h[j]);
-  }
+  for (const mesh::Edge& e : mesh.edges()) pair(e.v1, e.v2);
   Eigen::SparseMatrix<double> K(mesh.num_vertices(), mesh.num_vertices());
   K.setFromTriplets(t.begin(), t.end());
   K.makeCompressed();
@@ -53,6 +62,7 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 Preconditioner::Preconditioner(energy::Model& model, double sigma, PreconditionerKind kind)
     : model_(model), sigma_(sigma), kind_(kind) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(model.mesh());
+  work_.resize(model.dimension());
 }
 
 bool Preconditioner::rebuild(const std::vector<double>& x) {
@@ -98,10 +108,30 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
   const int n = model_.dimension();
   out.resize(n);
   if (kind_ == PreconditionerKind::Vertex) {
-    // (K ⊗ I₃)⁻¹: the three coordinate components are three right-hand sides of K.
-    Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> V(v.data(), n / 3, 3);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> O(out.data(), n / 3, 3);
-    O = ldlt_.solve(Eigen::MatrixXd(V));
+    // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K = P⁻¹ L D Lᵀ P, solved
+    // together in one pass over the factor (Eigen's solve would traverse it once per column).
+    const int m = n / 3;
+    const Eigen::SparseMatrix<double>& L = ldlt_.matrixL().nestedExpression();
+    const Eigen::VectorXd& D = ldlt_.vectorD();
+    const int* perm = ldlt_.permutationP().indices().data();
+    const int* outer = L.outerIndexPtr();
+    const int* inner = L.innerIndexPtr();
+    const double* val = L.valuePtr();
+    double* y = work_.data();
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < 3; ++k) y[3 * perm[i] + k] = v[3 * i + k];
+    for (int j = 0; j < m; ++j)  // L y = b (unit diagonal)
+      for (int e = outer[j]; e < outer[j + 1]; ++e)
+        if (const int i = inner[e]; i != j)
+          for (int k = 0; k < 3; ++k) y[3 * i + k] -= val[e] * y[3 * j + k];
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < 3; ++k) y[3 * j + k] /= D[j];
+    for (int j = m - 1; j >= 0; --j)  // Lᵀ y = D⁻¹ y
+      for (int e = outer[j]; e < outer[j + 1]; ++e)
+        if (const int i = inner[e]; i != j)
+          for (int k = 0; k < 3; ++k) y[3 * j + k] -= val[e] * y[3 * i + k];
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < 3; ++k) out[3 * i + k] = y[3 * perm[i] + k];
   } else {
     Eigen::Map<Eigen::VectorXd>(out.data(), n) = ldlt_.solve(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
   }

@@ -13,7 +13,8 @@ namespace rbc::solver {
 
 /// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
 ///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
-/// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3, factorised at #V × #V (27× fewer flops).
+/// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3 on the 1-ring (2-ring hinge couplings
+///         moved to the diagonal), factorised at #V × #V.
 enum class PreconditionerKind { Full, Vertex };
 
 class Preconditioner {
@@ -32,6 +33,7 @@ class Preconditioner {
   Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
   bool analysed_ = false;
+  mutable std::vector<double> work_;  // scratch of apply(): no allocation per iteration
   Eigen::MatrixXd U_, Z_;     // global gradients u_k and B⁻¹u_k (columns)
   Eigen::VectorXd w_;         // their weights
   Eigen::MatrixXd small_;     // I + W UᵀZ, factorised below
