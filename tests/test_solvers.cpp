@@ -28,6 +28,7 @@ Solved solve(const std::vector<std::string>& overrides, const std::string& metho
   solver::Options o;
   o.method = method;
   o.gtol = s.solver.gtol;
+  o.preconditioner = s.solver.preconditioner;
   Solved out{solver::solve(model, m.start, o, nullptr), {}};
   geometry::Geometry g(m.reference.mesh);
   g.update(out.r.x, geometry::kAngles | geometry::kVolume);
@@ -97,10 +98,11 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
 
 TEST(Solvers, LbfgsAndNloptAgreeOnASphereDeflatedToVPointEight) {
   // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume; DIAD smoothed (ϵ = 1e-3):
-  // from a sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6).
-  const std::vector<std::string> v08 = {"mesh.source=sphere",       "mesh.level=3",  "targets.V0=124.61",
-                                        "targets.dA0=0.1678",       "targets.dA0_prime=0.1678",
-                                        "model.diad_smoothing=1e-3", "start.perturb=0.002"};
+  // from a sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6). The full preconditioner: the
+  // isotropic vertex one converges too slowly on this vesicle (src/solver/README.md).
+  const std::vector<std::string> v08 = {"mesh.source=sphere",        "mesh.level=3",        "targets.V0=124.61",
+                                        "targets.dA0=0.1678",        "targets.dA0_prime=0.1678",
+                                        "model.diad_smoothing=1e-3", "start.perturb=0.002", "solver.preconditioner=full"};
   const Solved a = solve(v08, "lbfgs"), b = solve(v08, "nlopt");
   EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
   EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);

@@ -61,18 +61,18 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
   std::deque<Pair> mem;
   long iter = 0;
   // Stall: U falls by less than 1e-5 (relative) over 200 iterations while ‖∇U‖∞ stays above
-  // 100·gtol: the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6). A run that
-  // converges needs ~100–200 iterations in all; one in the trap crawls on for 10⁵ evaluations.
+  // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6), where the
+  // gradient stays at ~100 ε/µm. A run that converges, even slowly, has ‖∇U‖∞ below 1 by then.
   constexpr int kStallIterations = 200;
   double window_start = e.total;
   mon.record(iter, mon.elapsed(), x, e, g, true);
   while (true) {
     if (mon.done(g, r)) break;
     if (iter > 0 && iter % kStallIterations == 0) {
-      if (window_start - e.total < 1e-5 * std::abs(e.total) && inf_norm(g) > 100 * o.gtol) {
+      if (window_start - e.total < 1e-5 * std::abs(e.total) && inf_norm(g) > 1000 * o.gtol) {
         r.stop_reason = "stalled";
         r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
-                    " iterations with |g|inf above 100 gtol: a non-smooth trap (see pinned_edges; try "
+                    " iterations with |g|inf above 1000 gtol: a non-smooth trap (see pinned_edges; try "
                     "solver.preconditioner = \"full\" or model.diad_smoothing)";
         break;
       }
