@@ -1,8 +1,8 @@
 // Scene files: defaults, units, overrides, and errors that name file, line and key.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
 
 #include "config/scene.h"
 #include "config/scene_mesh.h"
@@ -54,8 +54,9 @@ TEST(Config, DiscocyteSceneIsThePaperDefaultSet) {
 }
 
 TEST(Config, SIUnitsAreConvertedAndRecorded) {
-  const auto s = config::load_scene(write_scene("si", "units = \"SI\"\n[moduli]\nks = 2.5e-6\nkv = 100.0\n"
-                                                      "[targets]\nA0 = 140e-12\ndA0 = 0.17e-12\n"));
+  const auto s = config::load_scene(write_scene("si",
+                                                "units = \"SI\"\n[moduli]\nks = 2.5e-6\nkv = 100.0\n"
+                                                "[targets]\nA0 = 140e-12\ndA0 = 0.17e-12\n"));
   EXPECT_NEAR(s.model.ks, 603.573153, 1e-5);
   EXPECT_NEAR(s.model.kv, 100.0 / 4.142e-3, 1e-6);
   EXPECT_NEAR(s.model.A0, 140, 1e-9);
@@ -92,25 +93,23 @@ TEST_P(ConfigRefuses, WithFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     BadScenes, ConfigRefuses,
-    ::testing::Values(
-        Refusal{"[moduli]\nks = 600\nkss = 1\n", ":3: key 'moduli.kss': unknown key"},
-        Refusal{"[modul]\nks = 600\n", ":1: key 'modul': unknown key (did you mean 'moduli'?)"},
-        Refusal{"[moduli]\nkb = \"48\"\n", ":2: key 'moduli.kb': expected a number, got a string"},
-        Refusal{"[mesh]\nlevel = 2.5\n", ":2: key 'mesh.level': expected an integer"},
-        Refusal{"[mesh]\nlevel = 9\n", "key 'mesh.level': value 9 outside [1, 7]"},
-        Refusal{"[limits]\nalpha_L = 1.0\n", ":2: key 'limits.alpha_L': alpha_L = 1.0"},
-        Refusal{"[limits]\nalpha_U = 1.0\n", ":2: key 'limits.alpha_U'"},
-        Refusal{"[limits]\nbeta_L = 1.2\n", ":2: key 'limits.beta_L'"},
-        Refusal{"[limits]\nbeta_U = 0.5\n", ":2: key 'limits.beta_U'"},
-        Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
-        Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
-        Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
-        Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
-        Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
-        Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},
-        Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
-        Refusal{"[moduli\nks = 1\n", ":1"},
-        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
+    ::testing::Values(Refusal{"[moduli]\nks = 600\nkss = 1\n", ":3: key 'moduli.kss': unknown key"},
+                      Refusal{"[modul]\nks = 600\n", ":1: key 'modul': unknown key (did you mean 'moduli'?)"},
+                      Refusal{"[moduli]\nkb = \"48\"\n", ":2: key 'moduli.kb': expected a number, got a string"},
+                      Refusal{"[mesh]\nlevel = 2.5\n", ":2: key 'mesh.level': expected an integer"},
+                      Refusal{"[mesh]\nlevel = 9\n", "key 'mesh.level': value 9 outside [1, 7]"},
+                      Refusal{"[limits]\nalpha_L = 1.0\n", ":2: key 'limits.alpha_L': alpha_L = 1.0"},
+                      Refusal{"[limits]\nalpha_U = 1.0\n", ":2: key 'limits.alpha_U'"},
+                      Refusal{"[limits]\nbeta_L = 1.2\n", ":2: key 'limits.beta_L'"},
+                      Refusal{"[limits]\nbeta_U = 0.5\n", ":2: key 'limits.beta_U'"},
+                      Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
+                      Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
+                      Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
+                      Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
+                      Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
+                      Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},
+                      Refusal{"units = \"cgs\"\n", ":1: key 'units'"}, Refusal{"[moduli\nks = 1\n", ":1"},
+                      Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
@@ -138,8 +137,8 @@ TEST(SceneMeshes, RefusesASelfIntersectingStart) {
   const std::string p = ::testing::TempDir() + std::to_string(::getpid()) + "_folded.off";
   mesh::write_mesh(p, s.mesh, s.x);
   try {
-    config::build_meshes(config::default_scene({"mesh.source=sphere", "mesh.radius=1.0", "mesh.level=2",
-                                                "start.shape=file", "start.file=\"" + p + "\""}));
+    config::build_meshes(config::default_scene(
+        {"mesh.source=sphere", "mesh.radius=1.0", "mesh.level=2", "start.shape=file", "start.file=\"" + p + "\""}));
     FAIL() << "accepted a self-intersecting start";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("start mesh: "), std::string::npos) << e.what();

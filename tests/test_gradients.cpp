@@ -38,18 +38,17 @@ TEST_P(EveryTerm, MatchesFiniteDifferencesAndTaylor) {
   check_all_terms(model, m.x);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    FormsPowersLevels, EveryTerm,
-    ::testing::Values(Case{TermForm::Classic, 1, 3}, Case{TermForm::Classic, 1, 4}, Case{TermForm::Nonlinear, 1, 3},
-                      Case{TermForm::Nonlinear, 2, 3}, Case{TermForm::Nonlinear, 3, 3},
-                      Case{TermForm::Nonlinear, 4, 3}, Case{TermForm::Nonlinear, 1, 4},
-                      Case{TermForm::Nonlinear, 2, 4}, Case{TermForm::Nonlinear, 3, 4},
-                      Case{TermForm::Nonlinear, 4, 4}),
-    [](const auto& param_info) {
-      const Case& k = param_info.param;
-      return std::string(k.form == TermForm::Classic ? "classic" : "nonlinear") + "_n" + std::to_string(k.n) +
-             "_level" + std::to_string(k.level);
-    });
+INSTANTIATE_TEST_SUITE_P(FormsPowersLevels, EveryTerm,
+                         ::testing::Values(Case{TermForm::Classic, 1, 3}, Case{TermForm::Classic, 1, 4},
+                                           Case{TermForm::Nonlinear, 1, 3}, Case{TermForm::Nonlinear, 2, 3},
+                                           Case{TermForm::Nonlinear, 3, 3}, Case{TermForm::Nonlinear, 4, 3},
+                                           Case{TermForm::Nonlinear, 1, 4}, Case{TermForm::Nonlinear, 2, 4},
+                                           Case{TermForm::Nonlinear, 3, 4}, Case{TermForm::Nonlinear, 4, 4}),
+                         [](const auto& param_info) {
+                           const Case& k = param_info.param;
+                           return std::string(k.form == TermForm::Classic ? "classic" : "nonlinear") + "_n" +
+                                  std::to_string(k.n) + "_level" + std::to_string(k.level);
+                         });
 
 TEST(Gradients, OptionVariantsToo) {
   // Level 4: uniform references (l0 = 0.251 µm) only fit edges of that size.

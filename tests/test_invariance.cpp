@@ -20,8 +20,8 @@ TEST_P(Invariance, EveryTermHasZeroNetForceAndTorqueAndIgnoresRigidMotion) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   std::vector<double> moved(m.x.size()), g(m.x.size());
   for (int i = 0; i < nv; ++i) {
-    const Eigen::Vector3d p = R * Eigen::Vector3d(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2]) +
-                              Eigen::Vector3d(0.3, -1.2, 2.0);
+    const Eigen::Vector3d p =
+        R * Eigen::Vector3d(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2]) + Eigen::Vector3d(0.3, -1.2, 2.0);
     for (int k = 0; k < 3; ++k) moved[3 * i + k] = p[k];
   }
   for (int t = 0; t < 7; ++t) {
@@ -42,7 +42,9 @@ TEST_P(Invariance, EveryTermHasZeroNetForceAndTorqueAndIgnoresRigidMotion) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothForms, Invariance, ::testing::Values(TermForm::Classic, TermForm::Nonlinear),
-                         [](const auto& param_info) { return param_info.param == TermForm::Classic ? "classic" : "nonlinear"; });
+                         [](const auto& param_info) {
+                           return param_info.param == TermForm::Classic ? "classic" : "nonlinear";
+                         });
 
 // x·∇Q = k Q for a measure homogeneous of degree k in the coordinates.
 template <class Measure>

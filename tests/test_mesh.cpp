@@ -20,8 +20,7 @@ TEST(Icosphere, CountsAndEulerCharacteristicAtLevels1To6) {
     EXPECT_EQ(s.mesh.num_faces(), 20 * p);
     EXPECT_EQ(s.mesh.num_edges(), 30 * p);
     EXPECT_EQ(s.mesh.euler_characteristic(), 2);
-    for (std::size_t i = 0; i < s.x.size(); i += 3)
-      ASSERT_NEAR(std::hypot(s.x[i], s.x[i + 1], s.x[i + 2]), 1.0, 1e-14);
+    for (std::size_t i = 0; i < s.x.size(); i += 3) ASSERT_NEAR(std::hypot(s.x[i], s.x[i + 1], s.x[i + 2]), 1.0, 1e-14);
   }
 }
 
@@ -47,7 +46,9 @@ TEST(StressFreeSpheroid, Level4MatchesModelSection2) {
   EXPECT_LT(tmax, 0.081);
 }
 
-std::vector<double> tet_x() { return {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}; }
+std::vector<double> tet_x() {
+  return {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+}
 
 void expect_refused(int nv, std::vector<mesh::Face> faces, const std::string& needle) {
   try {
@@ -64,8 +65,7 @@ TEST(TriMesh, RefusesOpenFlippedNonManifoldAndBadIndices) {
   expect_refused(4, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 3, 2}}, "same direction");
   expect_refused(4, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 9}}, "outside 0..3");
   expect_refused(4, {{0, 2, 1}, {0, 1, 3}, {0, 3, 3}, {1, 2, 3}}, "repeats a vertex");
-  expect_refused(7,
-                 {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}},
+  expect_refused(7, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 4, 5}, {0, 6, 4}, {0, 5, 6}, {4, 6, 5}},
                  "non-manifold vertex 0");
 }
 

@@ -1,9 +1,9 @@
 // Mesh files: round trips and readers' error messages (file:line: what).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
-#include <unistd.h>
 
 #include "mesh/mesh_io.h"
 #include "util/error.h"
@@ -13,9 +13,13 @@ using namespace rbc;
 namespace {
 
 // Per process: ctest runs each case in its own process, in parallel.
-std::string temp(const std::string& name) { return ::testing::TempDir() + std::to_string(::getpid()) + "_rbc_" + name; }
+std::string temp(const std::string& name) {
+  return ::testing::TempDir() + std::to_string(::getpid()) + "_rbc_" + name;
+}
 
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 std::string refusal(const std::string& path) {
   try {

@@ -83,7 +83,9 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
   // Ipopt holds A = A0 and V = V0 exactly: a slightly different equilibrium, same ADE state.
   const Solved b = solve(kSmallDiscocyte, "nlopt");
   EXPECT_TRUE(b.r.converged) << b.r.stop_reason << " " << b.r.message;
-  for (auto [x, y] : {std::pair{a.m.area, b.m.area}, {a.m.volume, b.m.volume}, {a.m.delta_a, b.m.delta_a},
+  for (auto [x, y] : {std::pair{a.m.area, b.m.area},
+                      {a.m.volume, b.m.volume},
+                      {a.m.delta_a, b.m.delta_a},
                       {a.m.delta_a_prime, b.m.delta_a_prime}})
     EXPECT_NEAR(y / x, 1, 1e-3);
   EXPECT_NEAR(b.m.diameter / a.m.diameter, 1, 2e-3);
@@ -100,9 +102,10 @@ TEST(Solvers, LbfgsAndNloptAgreeOnASphereDeflatedToVPointEight) {
   // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume; DIAD smoothed (ϵ = 1e-3):
   // from a sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6). The full preconditioner: the
   // isotropic vertex one converges too slowly on this vesicle (src/solver/README.md).
-  const std::vector<std::string> v08 = {"mesh.source=sphere",        "mesh.level=3",        "targets.V0=124.61",
-                                        "targets.dA0=0.1678",        "targets.dA0_prime=0.1678",
-                                        "model.diad_smoothing=1e-3", "start.perturb=0.002", "solver.preconditioner=full"};
+  const std::vector<std::string> v08 = {"mesh.source=sphere",       "mesh.level=3",
+                                        "targets.V0=124.61",        "targets.dA0=0.1678",
+                                        "targets.dA0_prime=0.1678", "model.diad_smoothing=1e-3",
+                                        "start.perturb=0.002",      "solver.preconditioner=full"};
   const Solved a = solve(v08, "lbfgs"), b = solve(v08, "nlopt");
   EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
   EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);

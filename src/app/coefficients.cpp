@@ -34,10 +34,11 @@ int coefficients(const SceneArgs& a) {
     }
   }
   if (a.json) {
-    std::printf("%s\n", nlohmann::json{{"n_model", s.model.n}, {"units", "J and simulation (ε = 4.142e-21 J)"},
-                                       {"coefficients", rows}}
-                            .dump(2)
-                            .c_str());
+    std::printf(
+        "%s\n",
+        nlohmann::json{{"n_model", s.model.n}, {"units", "J and simulation (ε = 4.142e-21 J)"}, {"coefficients", rows}}
+            .dump(2)
+            .c_str());
   } else {
     std::printf("(k̂ model: the coefficient this scene's nonlinear terms use, n̂ = %d, ade_khat = %s)\n", s.model.n,
                 s.model.ade_khat == energy::AdeKhat::FixedAtD ? "fixed_at_D" : "per_stage");

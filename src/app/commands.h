@@ -10,9 +10,9 @@ namespace rbc::app {
 enum ExitCode { kOk = 0, kCheckFailed = 1, kBadInput = 2, kNotConverged = 3, kInterrupted = 4 };
 
 struct SceneArgs {
-  std::string scene;                 // empty: defaults
+  std::string scene;                   // empty: defaults
   std::vector<std::string> overrides;  // --set KEY=VALUE
-  std::string mesh;                  // --mesh FILE
+  std::string mesh;                    // --mesh FILE
   bool json = false;
 };
 

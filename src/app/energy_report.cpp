@@ -74,7 +74,8 @@ int energy(const SceneArgs& a, bool continued) {
                   t["energy"].is_number() ? std::to_string(t["energy"].get<double>()).c_str() : "inf",
                   100 * t["limit_fraction"].get<double>());
     std::printf("%-21s %18.6f\n", "total", e.total);
-    if (e.feasible) std::printf("gradient: |g|inf = %.6e, |g|2 = %.6e ε/µm\n", ginf, g2);
+    if (e.feasible)
+      std::printf("gradient: |g|inf = %.6e, |g|2 = %.6e ε/µm\n", ginf, g2);
     else
       std::printf("INFEASIBLE: %s element %d has δ = %.6g outside (%.6g, %.6g)\n", e.violation.term.c_str(),
                   e.violation.element, e.violation.delta, e.violation.lower, e.violation.upper);

@@ -13,8 +13,10 @@ namespace rbc::app {
 namespace {
 
 void write_any(const std::string& path, const mesh::Surface& s) {
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".vtp") mesh::write_vtp(path, s.mesh, s.x, {}, {});
-  else mesh::write_mesh(path, s.mesh, s.x);
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".vtp")
+    mesh::write_vtp(path, s.mesh, s.x, {}, {});
+  else
+    mesh::write_mesh(path, s.mesh, s.x);
 }
 
 // Prints the quality and validity of a mesh; returns whether it is usable as a membrane.
@@ -46,8 +48,8 @@ bool report(const mesh::Surface& s) {
   std::printf("self-intersecting face pairs: %d\n", crossings);
   std::printf("edge length %.6g .. %.6g, triangle area %.6g .. %.6g, smallest angle %.2f°\n", lmin, lmax, amin, amax,
               min_angle);
-  std::printf("A = %.6f µm², V = %.6f µm³, v = %.6f, ΔA (D0 = 2 nm) = %.6f µm²\n", m.area, m.volume,
-              m.reduced_volume, m.delta_a);
+  std::printf("A = %.6f µm², V = %.6f µm³, v = %.6f, ΔA (D0 = 2 nm) = %.6f µm²\n", m.area, m.volume, m.reduced_volume,
+              m.delta_a);
   return crossings == 0 && s.mesh.euler_characteristic() == 2;
 }
 

@@ -9,8 +9,8 @@
 
 #include "app/run_output.h"
 #include "app/scene_input.h"
-#include "util/error.h"
 #include "util/atomic_file.h"
+#include "util/error.h"
 #include "util/interrupt.h"
 
 namespace rbc::app {
@@ -49,9 +49,7 @@ class ProgressLine {
   }
 
  private:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
   bool tty_, verbose_, shown_ = false;
   double last_ = -1;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
@@ -77,8 +75,8 @@ Execution execute(const RunArgs& a, const std::string& method) {
     energy::Model pure(ref.mesh, ref.x, ex.scene.model, false);
     const energy::Evaluation e = pure.evaluate(ex.meshes->start);
     if (!e.feasible)
-      throw InputError(ex.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term +
-                       "'" + (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
+      throw InputError(ex.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term + "'" +
+                       (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
                        ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
                        ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
   }
@@ -133,7 +131,8 @@ int compare(const CompareArgs& a) {
   const std::string base = run_folder(s, a.run.out);
   for (const std::string& method : {a.first, a.second}) {
     runs.push_back(execute(a.run, method));
-    summaries.push_back(write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
+    summaries.push_back(
+        write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
     if (interrupt_requested()) return kInterrupted;
   }
   const auto [rms, worst] = aligned_distance(runs[0].result.x, runs[1].result.x);
@@ -162,9 +161,10 @@ int compare(const CompareArgs& a) {
   // The landscape has many nearly degenerate minima (MINIMISER_PROBE §5): sameness is judged by
   // observables and shape distance, never bit-wise.
   const bool same = worst_rel <= 1e-3 && worst_thickness <= 0.010 && rms <= 0.010;
-  std::printf("%s: observables agree to %.1e relative (limit 1e-3), thicknesses to %.1f nm (limit 10 nm), "
-              "RMS %.1f nm (limit 10 nm); never judged bit-wise (nearly degenerate minima)\n",
-              same ? "SAME EQUILIBRIUM" : "DIFFERENT", worst_rel, worst_thickness * 1e3, rms * 1e3);
+  std::printf(
+      "%s: observables agree to %.1e relative (limit 1e-3), thicknesses to %.1f nm (limit 10 nm), "
+      "RMS %.1f nm (limit 10 nm); never judged bit-wise (nearly degenerate minima)\n",
+      same ? "SAME EQUILIBRIUM" : "DIFFERENT", worst_rel, worst_thickness * 1e3, rms * 1e3);
   const nlohmann::json out = {{"first", a.first},
                               {"second", a.second},
                               {"rms_distance", rms},

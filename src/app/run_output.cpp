@@ -30,7 +30,9 @@ std::string run_folder(const config::Scene& s, const std::string& out_option) {
 
 namespace {
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 std::string history_csv(const energy::Model& model, const solver::Result& r) {
   std::ostringstream out;
@@ -99,8 +101,8 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
             {"mirror_asymmetry", m.mirror_asymmetry}}}};
 }
 
-nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model,
-                         const solver::Result& r, bool plot) {
+nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
+                         bool plot) {
   fs::create_directories(dir);
   const fs::path d(dir);
   write_file_atomic((d / "config.toml").string(), config::to_toml(s, false));
@@ -134,7 +136,8 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
     // The picture is a convenience: a missing matplotlib must not fail a converged run.
     const std::string cmd = "/usr/bin/python3 '" + std::string(RBC_SOURCE_DIR) + "/tools/plot_shape.py' '" +
                             (d / "final.vtp").string() + "' '" + (d / "shape.png").string() + "' > /dev/null 2>&1";
-    summary["picture"] = std::system(cmd.c_str()) == 0 ? "shape.png" : "not made (needs /usr/bin/python3 with matplotlib)";
+    summary["picture"] =
+        std::system(cmd.c_str()) == 0 ? "shape.png" : "not made (needs /usr/bin/python3 with matplotlib)";
   }
   write_file_atomic((d / "summary.json").string(), summary.dump(2) + "\n");
   return summary;

@@ -27,25 +27,24 @@ int main(int argc, char** argv) {
   SceneArgs coef, en, grad, cfg;
   auto* c_coef = app.add_subcommand("coefficients", "print Table II (K, limits, k̂ for n̂ = 1..3) for a parameter set");
   add_scene_options(c_coef, coef);
-  
 
   bool continued = false;
   auto* c_en = app.add_subcommand("energy", "per-term energies, gradient norms and all measures of a scene's mesh");
   add_scene_options(c_en, en);
-  
+
   c_en->add_flag("--continued", continued, "use the continued (line-search) laws instead of the pure barrier laws");
 
   double perturb = 0.01, tolerance = 1e-6;
   auto* c_grad = app.add_subcommand("check-gradient", "finite-difference and Taylor check of every active term");
   add_scene_options(c_grad, grad);
-  
+
   c_grad->add_option("--perturb", perturb, "random displacement (µm) added to the mesh first")->capture_default_str();
   c_grad->add_option("--tolerance", tolerance, "largest accepted FD relative error")->capture_default_str();
 
   bool defaults = false;
   auto* c_cfg = app.add_subcommand("config", "print a scene resolved into simulation units, or the commented defaults");
   add_scene_options(c_cfg, cfg);
-  
+
   c_cfg->add_flag("--defaults", defaults, "print the commented default scene");
 
   RunArgs ra;
@@ -64,14 +63,20 @@ int main(int argc, char** argv) {
   CompareArgs ca;
   auto* c_cmp = app.add_subcommand("compare", "run two solvers on one scene and compare shapes, measures and cost");
   add_run_options(c_cmp, ca.run);
-  c_cmp->add_option("--first", ca.first, "first solver")->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))->capture_default_str();
-  c_cmp->add_option("--second", ca.second, "second solver")->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))->capture_default_str();
+  c_cmp->add_option("--first", ca.first, "first solver")
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))
+      ->capture_default_str();
+  c_cmp->add_option("--second", ca.second, "second solver")
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))
+      ->capture_default_str();
 
   MeshArgs ma;
   auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
   c_mesh->require_subcommand(1);
   auto* m_gen = c_mesh->add_subcommand("generate", "icosphere mapped to a shape");
-  m_gen->add_option("--shape", ma.shape, "sfs | sphere | ellipsoid")->check(CLI::IsMember({"sfs", "sphere", "ellipsoid"}))->capture_default_str();
+  m_gen->add_option("--shape", ma.shape, "sfs | sphere | ellipsoid")
+      ->check(CLI::IsMember({"sfs", "sphere", "ellipsoid"}))
+      ->capture_default_str();
   m_gen->add_option("--level", ma.level, "subdivisions 1..7")->check(CLI::Range(1, 7))->capture_default_str();
   m_gen->add_option("--area", ma.area, "sfs: area (µm²)")->capture_default_str();
   m_gen->add_option("--reduced-volume", ma.reduced_volume, "sfs: reduced volume")->capture_default_str();

@@ -28,18 +28,30 @@ struct DimInfo {
 };
 DimInfo dim_info(Dim d) {
   switch (d) {
-    case Dim::None: return {"", "", 1};
-    case Dim::Length: return {"µm", "m", kLen};
-    case Dim::Area: return {"µm²", "m²", kLen * kLen};
-    case Dim::Volume: return {"µm³", "m³", kLen * kLen * kLen};
-    case Dim::Energy: return {"ε", "J", kEps};
-    case Dim::Stiffness: return {"ε/µm²", "N/m", kEps / (kLen * kLen)};
-    case Dim::Pressure: return {"ε/µm³", "J/m³", kEps / (kLen * kLen * kLen)};
-    case Dim::Force: return {"ε/µm", "N", kEps / kLen};
-    case Dim::Curvature: return {"1/µm", "1/m", 1 / kLen};
-    case Dim::Time: return {"τ = 0.491356 s", "s", kTau};
-    case Dim::Mass: return {"m = 1e-9 kg", "kg", kMass};
-    case Dim::Damping: return {"m/τ", "kg/s", kMass / kTau};
+    case Dim::None:
+      return {"", "", 1};
+    case Dim::Length:
+      return {"µm", "m", kLen};
+    case Dim::Area:
+      return {"µm²", "m²", kLen * kLen};
+    case Dim::Volume:
+      return {"µm³", "m³", kLen * kLen * kLen};
+    case Dim::Energy:
+      return {"ε", "J", kEps};
+    case Dim::Stiffness:
+      return {"ε/µm²", "N/m", kEps / (kLen * kLen)};
+    case Dim::Pressure:
+      return {"ε/µm³", "J/m³", kEps / (kLen * kLen * kLen)};
+    case Dim::Force:
+      return {"ε/µm", "N", kEps / kLen};
+    case Dim::Curvature:
+      return {"1/µm", "1/m", 1 / kLen};
+    case Dim::Time:
+      return {"τ = 0.491356 s", "s", kTau};
+    case Dim::Mass:
+      return {"m = 1e-9 kg", "kg", kMass};
+    case Dim::Damping:
+      return {"m/τ", "kg/s", kMass / kTau};
   }
   return {"", "", 1};
 }
@@ -85,13 +97,20 @@ std::string quoted(const std::string& s) {
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 
@@ -218,7 +237,10 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
   return e;
 }
 
-#define REF(member) [](Scene& s) -> auto& { return s.member; }
+#define REF(member)        \
+  [](Scene & s) -> auto& { \
+    return s.member;       \
+  }
 
 const std::vector<Entry>& schema() {
   using energy::AdeKhat;
@@ -245,8 +267,9 @@ const std::vector<Entry>& schema() {
         integer("mesh.remesh_vertices", "> 0: remesh isotropically (CGAL) to about this many vertices; 0: keep",
                 REF(mesh.remesh_vertices), 0, 10000000),
         // start
-        word("start.shape", "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
-                            "a file with the same connectivity",
+        word("start.shape",
+             "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
+             "a file with the same connectivity",
              REF(start.shape), {"reference", "sphere", "file"}),
         word("start.file", "start mesh file for shape = file (same vertex count and faces as the reference)",
              REF(start.file), {}),
@@ -260,7 +283,8 @@ const std::vector<Entry>& schema() {
         choice<References>("model.references",
                            "per-element reference lengths/areas: each element's own in the stress-free mesh, or "
                            "the representative l0, a0 for all (MODEL §2)",
-                           REF(model.references), {{"stress_free", References::StressFree}, {"uniform", References::Uniform}}),
+                           REF(model.references),
+                           {{"stress_free", References::StressFree}, {"uniform", References::Uniform}}),
         choice<BendingScale>("model.bending_scale",
                              "bending reading (MODEL §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
@@ -336,7 +360,7 @@ const std::vector<Entry>& schema() {
     for (energy::Property p : energy::kAllProperties) {
       const std::string k(energy::property_key(p));
       v.push_back(word("terms." + k, "on (model.form), off, classic or nonlinear",
-                       [p](Scene& s) -> auto& { return s.terms[static_cast<int>(p)]; },
+                       [p](Scene & s) -> auto& { return s.terms[static_cast<int>(p)]; },
                        {"on", "off", "classic", "nonlinear"}));
     }
     return v;
@@ -438,15 +462,18 @@ Scene read_table(toml::table& t, Context& c) {
     if (const toml::node* n = find(t, e.key)) e.read(s, *n, c);
   for (energy::Property p : energy::kAllProperties) {
     const std::string& w = s.terms[static_cast<int>(p)];
-    s.model.form[static_cast<int>(p)] = w == "off"         ? energy::TermForm::Off
-                                        : w == "classic"   ? energy::TermForm::Classic
-                                        : w == "nonlinear" ? energy::TermForm::Nonlinear
+    s.model.form[static_cast<int>(p)] = w == "off"            ? energy::TermForm::Off
+                                        : w == "classic"      ? energy::TermForm::Classic
+                                        : w == "nonlinear"    ? energy::TermForm::Nonlinear
                                         : s.form == "classic" ? energy::TermForm::Classic
                                                               : energy::TermForm::Nonlinear;
   }
-  for (const energy::ParamIssue& issue : energy::validate(s.model)) c.fail(issue.key, find(t, issue.key), issue.message);
-  if (s.mesh.source == "file" && s.mesh.file.empty()) c.fail("mesh.file", find(t, "mesh.source"), "mesh.source = \"file\" needs mesh.file");
-  if (s.start.shape == "file" && s.start.file.empty()) c.fail("start.file", find(t, "start.shape"), "start.shape = \"file\" needs start.file");
+  for (const energy::ParamIssue& issue : energy::validate(s.model))
+    c.fail(issue.key, find(t, issue.key), issue.message);
+  if (s.mesh.source == "file" && s.mesh.file.empty())
+    c.fail("mesh.file", find(t, "mesh.source"), "mesh.source = \"file\" needs mesh.file");
+  if (s.start.shape == "file" && s.start.file.empty())
+    c.fail("start.file", find(t, "start.shape"), "start.shape = \"file\" needs start.file");
   // Paths in the file are relative to the file.
   const auto slash = c.file.rfind('/');
   const std::string dir = slash == std::string::npos ? "" : c.file.substr(0, slash + 1);

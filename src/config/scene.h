@@ -14,14 +14,14 @@ namespace rbc::config {
 
 /// The reference (stress-free) mesh.
 struct MeshSpec {
-  std::string source = "sfs";  // sfs | sphere | ellipsoid | file
-  std::string file;            // for source = file; relative to the config file
-  int level = 4;               // icosphere subdivisions (1..7): 42 … 163842 vertices
-  double area = 140;           // sfs: mesh area
-  double reduced_volume = 0.94;  // sfs: reduced volume of the continuum spheroid
-  double radius = 3.3377906;     // sphere
+  std::string source = "sfs";                                // sfs | sphere | ellipsoid | file
+  std::string file;                                          // for source = file; relative to the config file
+  int level = 4;                                             // icosphere subdivisions (1..7): 42 … 163842 vertices
+  double area = 140;                                         // sfs: mesh area
+  double reduced_volume = 0.94;                              // sfs: reduced volume of the continuum spheroid
+  double radius = 3.3377906;                                 // sphere
   std::array<double, 3> axes{3.822692, 3.822692, 2.392029};  // ellipsoid semi-axes
-  int remesh_vertices = 0;       // > 0: CGAL isotropic remeshing to about this many vertices
+  int remesh_vertices = 0;  // > 0: CGAL isotropic remeshing to about this many vertices
 };
 
 /// Where the solver starts (the reference mesh by default).
@@ -36,11 +36,11 @@ struct SolverSpec {
   std::string method = "lbfgs";  // lbfgs | nlopt | ipopt | verlet
   double gtol = 3e-4;            // stop when ‖∇U‖∞ ≤ gtol (ε/l)
   int max_evaluations = 200000;
-  int memory = 10;               // L-BFGS history
-  int precondition_every = 20;   // iterations between preconditioner rebuilds
-  std::string preconditioner = "vertex";  // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
-  bool constrain_delta_a = false;  // ipopt: ΔA as a hard constraint too (bilayer couple)
-  bool ipopt_warm_start = true;    // ipopt: start from the L-BFGS penalty equilibrium
+  int memory = 10;                                            // L-BFGS history
+  int precondition_every = 20;                                // iterations between preconditioner rebuilds
+  std::string preconditioner = "vertex";                      // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
+  bool constrain_delta_a = false;                             // ipopt: ΔA as a hard constraint too (bilayer couple)
+  bool ipopt_warm_start = true;                               // ipopt: start from the L-BFGS penalty equilibrium
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 };
 
@@ -52,7 +52,7 @@ struct Scene {
   StartSpec start;
   energy::ModelParams model;
   std::array<std::string, 7> terms{"on", "on", "on", "on", "on", "on", "on"};  // on | off | classic | nonlinear
-  std::string form = "nonlinear";  // what "on" means
+  std::string form = "nonlinear";                                              // what "on" means
   SolverSpec solver;
   std::string output_dir;  // empty: out/<name>
 };

@@ -8,8 +8,8 @@
 namespace rbc::config {
 
 struct SceneMeshes {
-  mesh::Surface reference;     // defines per-element references (MODEL §2)
-  std::vector<double> start;   // initial coordinates, same connectivity
+  mesh::Surface reference;    // defines per-element references (MODEL §2)
+  std::vector<double> start;  // initial coordinates, same connectivity
 };
 
 /// Builds (or reads) the reference mesh and the start; `mesh_override` replaces mesh.file/source.

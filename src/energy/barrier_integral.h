@@ -41,12 +41,12 @@ class BarrierIntegral {
  private:
   double lo_, hi_;
   int n_;
-  double series_radius_;            // 0.25·min(−δL, δU)
-  std::vector<double> series_;      // Φ = δ² Σ_k series_[k] δ^k
+  double series_radius_;        // 0.25·min(−δL, δU)
+  std::vector<double> series_;  // Φ = δ² Σ_k series_[k] δ^k
   // Terms needed for full double precision when |δ| ≤ series_radius_/2^(7−b), b = 0..7.
   std::array<double, 8> bin_radius_{};
   std::array<int, 8> bin_terms_{};
-  std::vector<double> cp_, cq_;     // closed form: Σ_i cp_[i] ∫p^-i + Σ_j cq_[j] ∫q^-j, i,j = 1..n
+  std::vector<double> cp_, cq_;  // closed form: Σ_i cp_[i] ∫p^-i + Σ_j cq_[j] ∫q^-j, i,j = 1..n
 };
 
 }  // namespace rbc::energy

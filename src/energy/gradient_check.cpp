@@ -25,8 +25,9 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
   geometry::Geometry full(model.mesh());
   full.update(x0, geometry::kAngles);
   for (int j = 0; j < model.mesh().num_edges(); ++j) {
-    min_height = std::min(min_height, 2 * std::min(full.area(model.mesh().edges()[j].fa),
-                                                   full.area(model.mesh().edges()[j].fb)) / full.length(j));
+    min_height = std::min(
+        min_height,
+        2 * std::min(full.area(model.mesh().edges()[j].fa), full.area(model.mesh().edges()[j].fb)) / full.length(j));
   }
   // A kinked term (DIAD) is smooth only on the scale of its kink width ϵ (exact |θ|: not at all at
   // θ = 0). So its directions are zeroed on the hinges with |θ| < θ_cut, and steps are bounded so
@@ -58,8 +59,9 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
     for (std::size_t i = 0; i < n; ++i) d[i] = masked[i] ? 0.0 : u(rng);
     double gd = 0;
     for (std::size_t i = 0; i < n; ++i) gd += g[i] * d[i];
-    const double fd = (-energy_at(d, 2 * h_fd) + 8 * energy_at(d, h_fd) - 8 * energy_at(d, -h_fd) +
-                       energy_at(d, -2 * h_fd)) / (12 * h_fd);
+    const double fd =
+        (-energy_at(d, 2 * h_fd) + 8 * energy_at(d, h_fd) - 8 * energy_at(d, -h_fd) + energy_at(d, -2 * h_fd)) /
+        (12 * h_fd);
     const double rel = std::abs(fd - gd) / std::max(std::abs(gd), 1e-300);
     out.fd_rel_error = std::max(out.fd_rel_error, rel);
     if (std::abs(gd) >= std::abs(out.directional)) out.directional = gd, best_d = d;

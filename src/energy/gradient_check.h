@@ -17,7 +17,7 @@ struct GradientCheck {
   double fd_rel_error = 0;  // max over directions of |FD − g·d| / |g·d| (5-point central difference)
   double fd_step = 0;
   std::vector<double> steps, remainders;  // Taylor: r(h) = |U(x+hd) − U(x) − h g·d|
-  double taylor_slope = 0;  // log2 r(h)/r(h/2) over the halvings in the asymptotic range; ≈ 2
+  double taylor_slope = 0;                // log2 r(h)/r(h/2) over the halvings in the asymptotic range; ≈ 2
 };
 
 /// Checks term `term` (index into model.terms()) at x along `directions` random unit-∞-norm

@@ -12,7 +12,8 @@ BarrierLaw::BarrierLaw(double khat, double lower, double upper, int n, bool cont
 }
 
 WlcPowLaw::WlcPowLaw(double ks, double l0, double x0, int q, bool continued, double fraction) : x0_(x0), q_(q) {
-  if (!(x0 > 0 && x0 < 1)) throw std::invalid_argument("WLC x0 = l0/lmax must lie in (0, 1), got " + std::to_string(x0));
+  if (!(x0 > 0 && x0 < 1))
+    throw std::invalid_argument("WLC x0 = l0/lmax must lie in (0, 1), got " + std::to_string(x0));
   if (q < 1) throw std::invalid_argument("POW exponent q must be >= 1, got " + std::to_string(q));
   const double om = 1.0 - x0;
   c_ = 1.0 / (4 * om * om) - 0.25 + x0;

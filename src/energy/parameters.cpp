@@ -10,7 +10,9 @@ std::string_view property_key(Property p) {
   return keys[static_cast<int>(p)];
 }
 
-double Coefficient::khat(int n) const { return K / std::pow(ratio(), n); }
+double Coefficient::khat(int n) const {
+  return K / std::pow(ratio(), n);
+}
 
 double curvature_scale(const ModelParams& p) {
   const double a0s = p.l0 * p.l0 / (2 * std::sqrt(3.0));  // equilateral edge area
@@ -20,11 +22,16 @@ double curvature_scale(const ModelParams& p) {
 Coefficient coefficient(const ModelParams& p, Property prop) {
   const double aL = p.alpha_L, aU = p.alpha_U;
   switch (prop) {
-    case Property::Spring: return {prop, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, aL - 1, aU - 1};
-    case Property::Bending: return {prop, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -aU, aU};
-    case Property::LocalArea: return {prop, p.ka * p.a0, aL * aL - 1, aU * aU - 1};
-    case Property::TotalArea: return {prop, p.kA * p.A0, aL * aL - 1, aU * aU - 1};
-    case Property::Volume: return {prop, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
+    case Property::Spring:
+      return {prop, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, aL - 1, aU - 1};
+    case Property::Bending:
+      return {prop, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -aU, aU};
+    case Property::LocalArea:
+      return {prop, p.ka * p.a0, aL * aL - 1, aU * aU - 1};
+    case Property::TotalArea:
+      return {prop, p.kA * p.A0, aL * aL - 1, aU * aU - 1};
+    case Property::Volume:
+      return {prop, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
     case Property::Ddad:
       return {prop, M_PI * p.kad * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0 / p.A0, (p.beta_U - 1) * p.dA0 / p.A0};
     case Property::Diad:

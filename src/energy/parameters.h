@@ -19,8 +19,8 @@ std::string_view property_key(Property p);
 
 enum class TermForm { Off, Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
-enum class BendingScale { TwoPi, Pi };           // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
-enum class AdeKhat { FixedAtD, PerStage };       // MODEL §10: ADE k̂ from the discocyte limits or the stage's
+enum class BendingScale { TwoPi, Pi };          // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
+enum class AdeKhat { FixedAtD, PerStage };      // MODEL §10: ADE k̂ from the discocyte limits or the stage's
 
 struct ModelParams {
   std::array<TermForm, 7> form{TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear,

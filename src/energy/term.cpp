@@ -12,7 +12,9 @@ double usage(double d, double lo, double hi) {
   return 0;
 }
 
-LawValue evaluate_law(const Law& law, double d) { return energy::evaluate(law, d); }
+LawValue evaluate_law(const Law& law, double d) {
+  return energy::evaluate(law, d);
+}
 
 double law_lower(const Law& law) {
   return std::visit([](const auto& l) { return l.lower(); }, law);
@@ -48,7 +50,8 @@ class ElementTerm final : public Term {
 
   void gauss_newton(const Geometry& g, BlockSink& out) const override {
     for (int e = 0; e < measure_.count(); ++e) {
-      const double w = (weight_.empty() ? 1.0 : weight_[e]) * std::max(0.0, evaluate_law(law_, measure_.delta(g, e)).d2u);
+      const double w =
+          (weight_.empty() ? 1.0 : weight_[e]) * std::max(0.0, evaluate_law(law_, measure_.delta(g, e)).d2u);
       if (w == 0) continue;
       LocalGradient lg;
       LocalGradientSink sink{g, lg};
@@ -216,7 +219,9 @@ std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geome
       std::vector<double> l0(mesh.num_edges(), p.l0);
       if (!uniform)
         for (int j = 0; j < mesh.num_edges(); ++j) l0[j] = ref.length(j);
-      if (nonlinear) return std::make_unique<ElementTerm<SpringStretch>>(prop, form, SpringStretch{l0}, barrier(), std::vector<double>{});
+      if (nonlinear)
+        return std::make_unique<ElementTerm<SpringStretch>>(prop, form, SpringStretch{l0}, barrier(),
+                                                            std::vector<double>{});
       // Classic WLC–POW: energy l0_j · w(δ).
       const Law wlc = WlcPowLaw(p.ks, p.l0, p.wlc_x0, p.pow_q, continued, p.continuation);
       std::vector<double> weight = l0;
@@ -228,7 +233,8 @@ std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geome
       if (!uniform)
         for (int t = 0; t < mesh.num_faces(); ++t) a0[t] = ref.area(t);
       if (nonlinear)
-        return std::make_unique<ElementTerm<TriangleStretch>>(prop, form, TriangleStretch{a0}, barrier(), std::vector<double>{});
+        return std::make_unique<ElementTerm<TriangleStretch>>(prop, form, TriangleStretch{a0}, barrier(),
+                                                              std::vector<double>{});
       std::vector<double> weight = a0;  // ka (a − a0)²/(2 a0) = (ka a0/2) δ²
       return std::make_unique<ElementTerm<TriangleStretch>>(prop, form, TriangleStretch{std::move(a0)},
                                                             QuadraticLaw{p.ka}, std::move(weight));
@@ -243,18 +249,14 @@ std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geome
                                                            QuadraticLaw{K}, std::vector<double>{});
     }
     case Property::TotalArea:
-      return std::make_unique<GlobalTerm<TotalAreaMeasure>>(prop, form, TotalAreaMeasure{},
-                                                            law(), p.A0, p.A0);
+      return std::make_unique<GlobalTerm<TotalAreaMeasure>>(prop, form, TotalAreaMeasure{}, law(), p.A0, p.A0);
     case Property::Volume:
-      return std::make_unique<GlobalTerm<VolumeMeasure>>(prop, form, VolumeMeasure{},
-                                                         law(), p.V0, p.V0);
+      return std::make_unique<GlobalTerm<VolumeMeasure>>(prop, form, VolumeMeasure{}, law(), p.V0, p.V0);
     case Property::Ddad:
-      return std::make_unique<GlobalTerm<DdadMeasure>>(prop, form, DdadMeasure{p.D0},
-                                                       law(), p.dA0, p.A0);
+      return std::make_unique<GlobalTerm<DdadMeasure>>(prop, form, DdadMeasure{p.D0}, law(), p.dA0, p.A0);
     case Property::Diad:
-      return std::make_unique<GlobalTerm<DiadMeasure>>(prop, form, DiadMeasure{p.D0, p.diad_smoothing},
-                                                       law(), p.dA0_prime,
-                                                       p.A0);
+      return std::make_unique<GlobalTerm<DiadMeasure>>(prop, form, DiadMeasure{p.D0, p.diad_smoothing}, law(),
+                                                       p.dA0_prime, p.A0);
   }
   return nullptr;
 }

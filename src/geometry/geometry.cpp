@@ -13,7 +13,9 @@ inline void cross(const double* a, const double* b, double* out) {
   out[1] = a[2] * b[0] - a[0] * b[2];
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
-inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 inline void axpy(double s, const double* a, double* out) {
   out[0] += s * a[0], out[1] += s * a[1], out[2] += s * a[2];
 }

@@ -63,7 +63,9 @@ class Geometry {
 };
 
 /// |θ|_ϵ and its derivative (the optional DIAD smoothing of MODEL §6; ϵ = 0 is the exact |θ|).
-inline double smooth_abs(double t, double eps) { return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t); }
+inline double smooth_abs(double t, double eps) {
+  return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t);
+}
 inline double smooth_sign(double t, double eps) {
   return eps > 0 ? t / std::sqrt(t * t + eps * eps) : (t > 0 ? 1.0 : (t < 0 ? -1.0 : 0.0));
 }

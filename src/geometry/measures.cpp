@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <vector>
 
 namespace rbc::geometry {
@@ -50,7 +50,8 @@ double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
   const double cell = std::max((hi - lo).maxCoeff() / std::cbrt(static_cast<double>(pts.size())), 1e-12);
   auto key = [&](const Eigen::Vector3d& p, int k) { return static_cast<long>(std::floor((p[k] - lo[k]) / cell)); };
   std::map<std::array<long, 3>, std::vector<int>> grid;
-  for (int i = 0; i < static_cast<int>(pts.size()); ++i) grid[{key(pts[i], 0), key(pts[i], 1), key(pts[i], 2)}].push_back(i);
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+    grid[{key(pts[i], 0), key(pts[i], 1), key(pts[i], 2)}].push_back(i);
   double worst = 0;
   for (const auto& p : pts) {
     const Eigen::Vector3d q(p.x(), p.y(), -p.z());
@@ -134,8 +135,7 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
   m.asphericity_inertia = deformation_index(Eigen::Vector3d::Constant(lambda.sum()) - lambda);
 
   // Disc frame: the axis is the principal direction of least spread.
-  const Eigen::Vector3d axis = eig.eigenvectors().col(0), u = eig.eigenvectors().col(1),
-                        v = eig.eigenvectors().col(2);
+  const Eigen::Vector3d axis = eig.eigenvectors().col(0), u = eig.eigenvectors().col(1), v = eig.eigenvectors().col(2);
   std::vector<Eigen::Vector3d> local(nv);
   double rmax = 0;
   for (int i = 0; i < nv; ++i) {

@@ -14,11 +14,11 @@ double reduced_volume(double area, double volume);
 
 struct ShapeMeasures {
   double area, volume, reduced_volume;
-  double delta_a, delta_a_prime;             // µm²
-  double mean_length, mean_area, mean_curvature;  // l̄, ā, m̄ (m_j = θ_j l_j / a_j^s)
+  double delta_a, delta_a_prime;                     // µm²
+  double mean_length, mean_area, mean_curvature;     // l̄, ā, m̄ (m_j = θ_j l_j / a_j^s)
   double asphericity_gyration, asphericity_inertia;  // Eq. 31 with gyration / inertia eigenvalues
-  double diameter;       // 2 × largest distance from the short principal axis
-  double h_min, h_max;   // thickness along that axis: dimple (minimum inside the rim) and rim maximum
+  double diameter;                                   // 2 × largest distance from the short principal axis
+  double h_min, h_max;               // thickness along that axis: dimple (minimum inside the rim) and rim maximum
   double dimple_top, dimple_bottom;  // depth of the centre below the rim on each face (> 0: concave)
   double mirror_asymmetry;  // max distance of the shape mirrored through its mid-plane to the shape, / diameter
 };

@@ -29,7 +29,9 @@ CgalMesh to_cgal(const TriMesh& mesh, const std::vector<double>& x) {
 
 }  // namespace
 
-double edge_length_for_vertices(double area, int vertices) { return std::sqrt(1.33 * area / vertices); }
+double edge_length_for_vertices(double area, int vertices) {
+  return std::sqrt(1.33 * area / vertices);
+}
 
 Surface remesh_isotropic(const Surface& in, double h, int iterations) {
   if (!(h > 0)) throw std::invalid_argument("remeshing needs a positive target edge length");

@@ -189,7 +189,8 @@ Surface read_ply(const std::string& path, std::istream& in) {
     std::istringstream line(s);
     std::string tag;
     line >> tag;
-    if (tag == "format") line >> format;
+    if (tag == "format")
+      line >> format;
     else if (tag == "element") {
       std::string name;
       long count = -1;
@@ -205,7 +206,8 @@ Surface read_ply(const std::string& path, std::istream& in) {
       if (ply_size(p.type) == 0 || (!p.count_type.empty() && ply_size(p.count_type) == 0))
         fail("unknown property type '" + p.type + "'");
       props.back().push_back(p);
-    } else if (tag == "end_header") break;
+    } else if (tag == "end_header")
+      break;
   }
   const bool binary = format == "binary_little_endian";
   if (!binary && format != "ascii") fail("unsupported PLY format '" + format + "' (ascii or binary_little_endian)");

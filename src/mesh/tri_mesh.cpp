@@ -9,7 +9,9 @@
 namespace rbc::mesh {
 namespace {
 
-std::string edge_name(int a, int b) { return "(" + std::to_string(a) + ", " + std::to_string(b) + ")"; }
+std::string edge_name(int a, int b) {
+  return "(" + std::to_string(a) + ", " + std::to_string(b) + ")";
+}
 
 // Every vertex's incident faces must form one fan (a single cycle through its link).
 void check_vertex_manifold(int nv, const std::vector<Face>& faces, const std::string& source) {
@@ -26,8 +28,8 @@ void check_vertex_manifold(int nv, const std::vector<Face>& faces, const std::st
       ++steps;
     } while (w != start && steps <= next[v].size());
     if (steps != next[v].size())
-      throw InputError(located(source, 0, "non-manifold vertex " + std::to_string(v) +
-                                              ": its faces form more than one fan"));
+      throw InputError(
+          located(source, 0, "non-manifold vertex " + std::to_string(v) + ": its faces form more than one fan"));
   }
 }
 
@@ -40,8 +42,9 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
     const Face& t = faces_[f];
     for (int v : t)
       if (v < 0 || v >= nv_)
-        throw InputError(located(source, 0, "face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
-                                                " outside 0.." + std::to_string(nv_ - 1)));
+        throw InputError(located(source, 0,
+                                 "face " + std::to_string(f) + " uses vertex " + std::to_string(v) + " outside 0.." +
+                                     std::to_string(nv_ - 1)));
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
       throw InputError(located(source, 0, "face " + std::to_string(f) + " repeats a vertex"));
   }
@@ -53,10 +56,11 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
     for (int k = 0; k < 3; ++k) {
       int a = faces_[f][k], b = faces_[f][(k + 1) % 3];
       if (!half.emplace(key(a, b), static_cast<int>(f)).second)
-        throw InputError(located(source, 0, "edge " + edge_name(a, b) +
-                                                " is traversed twice in the same direction: a flipped triangle "
-                                                "(inconsistent orientation) or a non-manifold edge (face " +
-                                                std::to_string(f) + ")"));
+        throw InputError(located(source, 0,
+                                 "edge " + edge_name(a, b) +
+                                     " is traversed twice in the same direction: a flipped triangle "
+                                     "(inconsistent orientation) or a non-manifold edge (face " +
+                                     std::to_string(f) + ")"));
     }
   edges_.reserve(half.size() / 2);
   for (std::size_t f = 0; f < faces_.size(); ++f)
@@ -64,8 +68,9 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
       int a = faces_[f][k], b = faces_[f][(k + 1) % 3], c = faces_[f][(k + 2) % 3];
       auto twin = half.find(key(b, a));
       if (twin == half.end())
-        throw InputError(located(source, 0, "open mesh: boundary edge " + edge_name(a, b) + " of face " +
-                                                std::to_string(f) + " has no neighbour"));
+        throw InputError(located(
+            source, 0,
+            "open mesh: boundary edge " + edge_name(a, b) + " of face " + std::to_string(f) + " has no neighbour"));
       if (a > b) continue;  // each undirected edge once, from its a<b half
       const Face& g = faces_[twin->second];
       int d = g[0] + g[1] + g[2] - a - b;
@@ -74,11 +79,11 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
   check_vertex_manifold(nv_, faces_, source);
 }
 
-void check_geometry(const TriMesh& mesh, const std::vector<double>& x, const std::string& source,
-                    double rel_area_tol) {
+void check_geometry(const TriMesh& mesh, const std::vector<double>& x, const std::string& source, double rel_area_tol) {
   if (static_cast<int>(x.size()) != 3 * mesh.num_vertices())
-    throw InputError(located(source, 0, "coordinate array has " + std::to_string(x.size()) + " entries, expected " +
-                                            std::to_string(3 * mesh.num_vertices())));
+    throw InputError(located(source, 0,
+                             "coordinate array has " + std::to_string(x.size()) + " entries, expected " +
+                                 std::to_string(3 * mesh.num_vertices())));
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]))
       throw InputError(located(source, 0, "vertex " + std::to_string(i / 3) + " has a non-finite coordinate"));
@@ -94,17 +99,20 @@ void check_geometry(const TriMesh& mesh, const std::vector<double>& x, const std
     n[1] = u[2] * w[0] - u[0] * w[2];
     n[2] = u[0] * w[1] - u[1] * w[0];
     area[f] = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    volume += (p[0] * (q[1] * r[2] - q[2] * r[1]) + p[1] * (q[2] * r[0] - q[0] * r[2]) +
-               p[2] * (q[0] * r[1] - q[1] * r[0])) / 6.0;
+    volume +=
+        (p[0] * (q[1] * r[2] - q[2] * r[1]) + p[1] * (q[2] * r[0] - q[0] * r[2]) + p[2] * (q[0] * r[1] - q[1] * r[0])) /
+        6.0;
   }
   const double mean = std::accumulate(area.begin(), area.end(), 0.0) / area.size();
   for (int f = 0; f < mesh.num_faces(); ++f)
     if (area[f] <= rel_area_tol * mean)
-      throw InputError(located(source, 0, "degenerate triangle " + std::to_string(f) + " (area " +
-                                              std::to_string(area[f]) + ", mean " + std::to_string(mean) + ")"));
+      throw InputError(located(source, 0,
+                               "degenerate triangle " + std::to_string(f) + " (area " + std::to_string(area[f]) +
+                                   ", mean " + std::to_string(mean) + ")"));
   if (!(volume > 0))
-    throw InputError(located(source, 0, "enclosed volume is " + std::to_string(volume) +
-                                            " <= 0: faces must be ordered counter-clockwise seen from outside"));
+    throw InputError(located(source, 0,
+                             "enclosed volume is " + std::to_string(volume) +
+                                 " <= 0: faces must be ordered counter-clockwise seen from outside"));
 }
 
 }  // namespace rbc::mesh

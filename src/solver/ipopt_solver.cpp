@@ -66,8 +66,15 @@ class HessianSink final : public energy::BlockSink {
 class MembraneNlp final : public Ipopt::TNLP {
  public:
   MembraneNlp(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon, Result& r)
-      : model_(model), x0_(x0), o_(o), mon_(mon), r_(r), nx_(static_cast<Index>(x0.size())), pattern_(model.mesh()),
-        geom_(model.mesh()), last_finite_(x0) {
+      : model_(model),
+        x0_(x0),
+        o_(o),
+        mon_(mon),
+        r_(r),
+        nx_(static_cast<Index>(x0.size())),
+        pattern_(model.mesh()),
+        geom_(model.mesh()),
+        last_finite_(x0) {
     const auto& p = model.params();
     hard_ = {{energy::Property::TotalArea, p.A0}, {energy::Property::Volume, p.V0}};
     if (o.constrain_delta_a) hard_.push_back({energy::Property::Ddad, p.dA0});
@@ -75,8 +82,10 @@ class MembraneNlp final : public Ipopt::TNLP {
       const auto& t = *model.terms()[i];
       bool hard = false;
       for (const auto& c : hard_) hard |= c.property == t.property();
-      if (!t.is_global()) element_mask_ |= 1u << i;
-      else if (!hard) lifted_.push_back(&t), lifted_mask_ |= 1u << i;
+      if (!t.is_global())
+        element_mask_ |= 1u << i;
+      else if (!hard)
+        lifted_.push_back(&t), lifted_mask_ |= 1u << i;
     }
   }
 
@@ -127,7 +136,8 @@ class MembraneNlp final : public Ipopt::TNLP {
       Index e = 0;
       for (Index k = 0; k < m; ++k)
         for (Index i = 0; i < nx_; ++i, ++e) rows[e] = k, cols[e] = i;
-      for (std::size_t k = 0; k < lifted_.size(); ++k, ++e) rows[e] = C + static_cast<Index>(k), cols[e] = nx_ + static_cast<Index>(k);
+      for (std::size_t k = 0; k < lifted_.size(); ++k, ++e)
+        rows[e] = C + static_cast<Index>(k), cols[e] = nx_ + static_cast<Index>(k);
       return true;
     }
     update(z);
@@ -154,16 +164,18 @@ class MembraneNlp final : public Ipopt::TNLP {
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
-                             Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     if (!x_.empty()) {
       std::vector<double> g;
       const energy::Evaluation e = model_.evaluate(x_, g = std::vector<double>(nx_));
       mon_.record(iter, mon_.elapsed(), x_, e, g_, true);
     }
-    if (interrupt_requested()) r_.stop_reason = "interrupted";
-    else if (mon_.evaluations() >= o_.max_evaluations) r_.stop_reason = "max_evaluations";
+    if (interrupt_requested())
+      r_.stop_reason = "interrupted";
+    else if (mon_.evaluations() >= o_.max_evaluations)
+      r_.stop_reason = "max_evaluations";
     return r_.stop_reason.empty();
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* z, const Number*, const Number*, Index m,
@@ -194,7 +206,8 @@ class MembraneNlp final : public Ipopt::TNLP {
 
  private:
   void objective(const Number* z) {
-    if (have_f_ && std::equal(z, z + nx_, x_.begin()) && std::equal(z + nx_, z + nx_ + lifted_.size(), s_.begin())) return;
+    if (have_f_ && std::equal(z, z + nx_, x_.begin()) && std::equal(z + nx_, z + nx_ + lifted_.size(), s_.begin()))
+      return;
     x_.assign(z, z + nx_);
     s_.assign(z + nx_, z + nx_ + lifted_.size());
     f_ = mon_.evaluate(x_, g_, element_mask_).total;
@@ -212,9 +225,12 @@ class MembraneNlp final : public Ipopt::TNLP {
     geometry::Adjoint adj;
     adj.reset(model_.mesh());
     energy::AdjointSink sink{adj};
-    if (p == energy::Property::TotalArea) energy::TotalAreaMeasure{}.chain(geom_, 1.0, sink);
-    else if (p == energy::Property::Volume) energy::VolumeMeasure{}.chain(geom_, 1.0, sink);
-    else energy::DdadMeasure{model_.params().D0}.chain(geom_, 1.0, sink);
+    if (p == energy::Property::TotalArea)
+      energy::TotalAreaMeasure{}.chain(geom_, 1.0, sink);
+    else if (p == energy::Property::Volume)
+      energy::VolumeMeasure{}.chain(geom_, 1.0, sink);
+    else
+      energy::DdadMeasure{model_.params().D0}.chain(geom_, 1.0, sink);
     std::span<double> g(out, nx_);
     std::fill(g.begin(), g.end(), 0.0);
     geom_.backprop(adj, g);
@@ -244,8 +260,8 @@ Result ipopt(energy::Model& model, const std::vector<double>& x0, const Options&
   r.constrained = true;
   Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(model, x0, o, mon, r);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);  // no console output
-  app->Options()->SetStringValue("linear_solver", "mumps");  // the only one Debian's Ipopt has
-  app->Options()->SetIntegerValue("mumps_pivot_order", 6);  // DEPS.md §5: the default ordering can need 150 GB
+  app->Options()->SetStringValue("linear_solver", "mumps");                           // the only one Debian's Ipopt has
+  app->Options()->SetIntegerValue("mumps_pivot_order", 6);       // DEPS.md §5: the default ordering can need 150 GB
   app->Options()->SetStringValue("nlp_scaling_method", "none");  // tolerances in our own units
   app->Options()->SetNumericValue("tol", o.gtol);
   app->Options()->SetNumericValue("dual_inf_tol", o.gtol);

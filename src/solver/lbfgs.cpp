@@ -100,10 +100,14 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
       en = mon.evaluate(xn, gn);
       const double gnd = dot(gn, d);
       const bool round_off = std::abs(en.total - e.total) <= 1e-12 * std::abs(e.total);
-      if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd) accepted = true;
-      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd) hi = a;
-      else if (gnd < c2 * gd) lo = a;
-      else accepted = true;
+      if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd)
+        accepted = true;
+      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd)
+        hi = a;
+      else if (gnd < c2 * gd)
+        lo = a;
+      else
+        accepted = true;
       if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * a;
     }
     if (!accepted) {

@@ -32,7 +32,8 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   // Every solver records right after evaluating x, so the model's geometry is current; it is
   // recomputed here only when the model's terms did not need angles.
   const auto gx = model_.geometry().x();
-  const bool reuse = (model_.needs() & geometry::kAngles) && gx.size() == x.size() && std::equal(gx.begin(), gx.end(), x.begin());
+  const bool reuse =
+      (model_.needs() & geometry::kAngles) && gx.size() == x.size() && std::equal(gx.begin(), gx.end(), x.begin());
   if (!reuse) geom_.update(x, geometry::kAngles | geometry::kVolume);
   const geometry::Geometry& geom_now = reuse ? model_.geometry() : geom_;
   HistoryRow r;
@@ -67,9 +68,12 @@ void Monitor::record(long iteration, double time, const std::vector<double>& x, 
 }
 
 bool Monitor::must_stop(Result& r) const {
-  if (interrupt_requested()) r.stop_reason = "interrupted";
-  else if (evaluations_ >= options_.max_evaluations) r.stop_reason = "max_evaluations";
-  else return false;
+  if (interrupt_requested())
+    r.stop_reason = "interrupted";
+  else if (evaluations_ >= options_.max_evaluations)
+    r.stop_reason = "max_evaluations";
+  else
+    return false;
   return true;
 }
 
@@ -100,8 +104,8 @@ void Monitor::finish(Result& r) {
     auto rel = [](double p, double q) { return std::abs(q - p) / std::max(std::abs(p), 1e-300); };
     r.e_global = std::max({rel(a.area, b.area), rel(a.volume, b.volume), rel(a.delta_a, b.delta_a),
                            rel(a.delta_a_prime, b.delta_a_prime)});
-    r.e_local = std::max({rel(a.mean_length, b.mean_length), rel(a.mean_area, b.mean_area),
-                          rel(a.mean_curvature, b.mean_curvature)});
+    r.e_local = std::max(
+        {rel(a.mean_length, b.mean_length), rel(a.mean_area, b.mean_area), rel(a.mean_curvature, b.mean_curvature)});
   }
   geom_.update(r.x, geometry::kAngles | geometry::kVolume);
   for (const auto& t : model_.terms()) {

@@ -34,9 +34,9 @@ class Preconditioner {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
   bool analysed_ = false;
   mutable std::vector<double> work_;  // scratch of apply(): no allocation per iteration
-  Eigen::MatrixXd U_, Z_;     // global gradients u_k and B⁻¹u_k (columns)
-  Eigen::VectorXd w_;         // their weights
-  Eigen::MatrixXd small_;     // I + W UᵀZ, factorised below
+  Eigen::MatrixXd U_, Z_;             // global gradients u_k and B⁻¹u_k (columns)
+  Eigen::VectorXd w_;                 // their weights
+  Eigen::MatrixXd small_;             // I + W UᵀZ, factorised below
   Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
   bool ready_ = false;
 };

@@ -14,9 +14,12 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   energy::Model& model = o.method == "verlet" || o.method == "ipopt" ? pure : continued;
   Monitor mon(model, o, progress);
   Result r;
-  if (o.method == "lbfgs") r = lbfgs(model, x0, o, mon);
-  else if (o.method == "nlopt") r = nlopt_lbfgs(model, x0, o, mon);
-  else if (o.method == "verlet") r = verlet(model, x0, o, mon);
+  if (o.method == "lbfgs")
+    r = lbfgs(model, x0, o, mon);
+  else if (o.method == "nlopt")
+    r = nlopt_lbfgs(model, x0, o, mon);
+  else if (o.method == "verlet")
+    r = verlet(model, x0, o, mon);
   else if (o.method == "ipopt") {
     // Optional phase 1: the penalty equilibrium by preconditioned L-BFGS. Ipopt's Hessian lacks
     // the constraints' curvature, so from the stress-free state it needs ~40x more iterations
@@ -33,7 +36,8 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
     const std::string warm_note = r.message;
     r = ipopt(model, start, o, mon);
     r.message = warm_note + r.message;
-  } else throw std::invalid_argument("unknown solver '" + o.method + "'");
+  } else
+    throw std::invalid_argument("unknown solver '" + o.method + "'");
   r.method = o.method;
   mon.finish(r);
   return r;

@@ -15,12 +15,12 @@ struct Options {
   long max_evaluations = 200000;
   int memory = 10;
   int precondition_every = 20;
-  double sigma = 1.0;            // shift of the Gauss–Newton preconditioner (ε/µm²)
+  double sigma = 1.0;                     // shift of the Gauss–Newton preconditioner (ε/µm²)
   std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
   bool constrain_delta_a = false;
-  bool ipopt_warm_start = true;  // ipopt: start from the L-BFGS penalty equilibrium
+  bool ipopt_warm_start = true;                               // ipopt: start from the L-BFGS penalty equilibrium
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
-  int record_every = 1;          // history row every N iterations (verlet: steps)
+  int record_every = 1;                                       // history row every N iterations (verlet: steps)
 };
 
 /// One row of history.csv.
@@ -48,7 +48,7 @@ struct Result {
   std::vector<HistoryRow> history;
   std::string message;  // solver-specific detail
   std::string method;
-  bool constrained = false;       // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
+  bool constrained = false;  // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
   double constraint_violation = 0;
 };
 

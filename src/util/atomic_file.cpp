@@ -1,8 +1,8 @@
 #include "util/atomic_file.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace rbc {
 
