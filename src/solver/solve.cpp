@@ -1,3 +1,4 @@
+#include <optional>
 #include <stdexcept>
 
 #include "solver/ipopt_solver.h"
@@ -10,8 +11,9 @@ namespace rbc::solver {
 Result solve(energy::Model& continued, const std::vector<double>& x0, const Options& o, const Progress& progress) {
   // Line searches run on the continued laws; the dynamics and Ipopt on the pure ones, where a step
   // past a limit is cut back (Verlet halves Δt; Ipopt treats +inf as an evaluation error).
-  energy::Model pure = continued.with_continuation(false);
-  energy::Model& model = o.method == "verlet" || o.method == "ipopt" ? pure : continued;
+  std::optional<energy::Model> pure;
+  if (o.method == "verlet" || o.method == "ipopt") pure.emplace(continued.with_continuation(false));
+  energy::Model& model = pure ? *pure : continued;
   Monitor mon(model, o, progress);
   Result r;
   if (o.method == "lbfgs")
