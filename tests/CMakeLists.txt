@@ -24,12 +24,16 @@ function(rbc_cli_test name regex)
   add_test(NAME cli.${name} COMMAND ${ARGN})
   set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS "cli")
 endfunction()
-# A command that must fail with exit code 2 (bad input) and say why.
-function(rbc_cli_refuses name regex)
+# A command that must exit with `code` and say why on stderr.
+function(rbc_cli_exits name code regex)
   string(REPLACE ";" "|" cmd "${ARGN}")
-  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DREGEX=${regex}" -DCODE=2
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DREGEX=${regex}" -DCODE=${code}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
+endfunction()
+# Bad input: exit code 2.
+function(rbc_cli_refuses name regex)
+  rbc_cli_exits(${name} 2 "${regex}" ${ARGN})
 endfunction()
 
 set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -44,6 +48,8 @@ set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRU
 rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
 rbc_cli_test(run_interrupted "interrupted cleanly after" ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh ${RBC} ${C}/discocyte.toml)
 rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
+# Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
+rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")

@@ -14,6 +14,11 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   const double m = o.mass, mu = o.damping;
   long step = 0;
   int halvings = 0, consecutive = 0, good = 0;
+  // Stuck: an element held at its barrier keeps Δt tiny, so time stops advancing while steps are
+  // spent. Checked every 10 000 steps: less than 1e-3 of the nominal progress (10 000·Δt) means stop.
+  constexpr long kWindow = 10000;
+  double t_window = 0;
+  std::string limited_term;
   mon.record(step, t, x, e, g, true);
   while (true) {
     if (mon.done(g, r)) break;
@@ -32,6 +37,7 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
       dt *= 0.5;
       ++halvings;
       good = 0;
+      limited_term = en.violation.term;
       if (++consecutive > 30) {
         r.stop_reason = "solver_error";
         r.message = "time step halved 30 times in a row at a limit (" + en.violation.term + ")";
@@ -50,12 +56,24 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
     e = en;
     t += dt;
     ++step;
+    if (step % kWindow == 0) {
+      if (t - t_window < 1e-3 * kWindow * o.dt) {
+        r.stop_reason = "stuck_at_limit";
+        r.message = "an element of term '" + limited_term + "' is held at its barrier: simulated time advanced " +
+                    std::to_string(t - t_window) + " τ in " + std::to_string(kWindow) +
+                    " steps; try a smaller dynamics.dt, larger dynamics.mass and dynamics.damping, or a finer mesh";
+        break;
+      }
+      t_window = t;
+    }
     mon.record(step, t, x, e, g);
   }
   mon.record(step, t, x, e, g, true);
   r.x = x;
   r.iterations = step;
-  if (halvings) r.message = "time step halved " + std::to_string(halvings) + " times by the limit guard";
+  if (halvings)
+    r.message += (r.message.empty() ? "" : "; ") + std::string("time step halved ") + std::to_string(halvings) +
+                 " times by the limit guard";
   return r;
 }
 
