@@ -9,11 +9,11 @@
 
 namespace {
 
-void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a) {
+void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) {
   cmd->add_option("scene", a.scene, "scene file (TOML); omitted: the built-in defaults (rbcshape config --defaults)");
   cmd->add_option("--set", a.overrides, "override a config key, e.g. --set mesh.level=5 (repeatable)");
   cmd->add_option("--mesh", a.mesh, "use this mesh file (.off/.ply/.obj) as the reference and start mesh");
-  cmd->add_flag("--json", a.json, "machine-readable output");
+  if (json) cmd->add_flag("--json", a.json, "machine-readable output");
 }
 
 }  // namespace
@@ -36,20 +36,20 @@ int main(int argc, char** argv) {
 
   double perturb = 0.01, tolerance = 1e-6;
   auto* c_grad = app.add_subcommand("check-gradient", "finite-difference and Taylor check of every active term");
-  add_scene_options(c_grad, grad);
+  add_scene_options(c_grad, grad, /*json=*/false);
 
   c_grad->add_option("--perturb", perturb, "random displacement (µm) added to the mesh first")->capture_default_str();
   c_grad->add_option("--tolerance", tolerance, "largest accepted FD relative error")->capture_default_str();
 
   bool defaults = false;
   auto* c_cfg = app.add_subcommand("config", "print a scene resolved into simulation units, or the commented defaults");
-  add_scene_options(c_cfg, cfg);
+  add_scene_options(c_cfg, cfg, /*json=*/false);
 
   c_cfg->add_flag("--defaults", defaults, "print the commented default scene");
 
   RunArgs ra;
   auto add_run_options = [](CLI::App* cmd, RunArgs& r) {
-    add_scene_options(cmd, r.scene);
+    add_scene_options(cmd, r.scene, /*json=*/false);  // results go to summary.json
     cmd->add_option("--out", r.out, "run folder (default: output.dir, else out/<name>; never the source tree)");
     cmd->add_flag("--quiet", r.quiet, "no progress line and no closing message");
     cmd->add_flag("--verbose", r.verbose, "print every history row");
