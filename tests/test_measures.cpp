@@ -20,7 +20,9 @@ TEST(Measures, SphereIsRoundAndHasReducedVolumeOne) {
   const auto m = measure(mesh::ellipsoid(5, 2, 2, 2));
   EXPECT_NEAR(m.asphericity_gyration, 0, 1e-6);
   EXPECT_NEAR(m.reduced_volume, 1, 1e-3);
-  EXPECT_NEAR(m.diameter, 4, 1e-9);
+  // A sphere's principal axes are arbitrary (degenerate eigenvalues): the vertex farthest from the
+  // chosen axis lies within half an edge of its equator, so D and h are exact only to ~1e-4.
+  EXPECT_NEAR(m.diameter, 4, 1e-3);
   EXPECT_NEAR(m.h_max, 4, 1e-3);
   EXPECT_NEAR(m.mean_curvature, 1.0, 1e-3);  // m = 2/R
 }

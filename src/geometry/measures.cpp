@@ -85,7 +85,10 @@ double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x) {
   return g.volume();
 }
 
-double asphericity(std::span<const double> x) {
+namespace {
+
+// Centroid c and gyration tensor G = (1/#V) Σ (x_i − c)(x_i − c)ᵀ of the vertices.
+std::pair<Eigen::Vector3d, Eigen::Matrix3d> gyration(std::span<const double> x) {
   const int nv = static_cast<int>(x.size() / 3);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) / nv;
@@ -94,6 +97,13 @@ double asphericity(std::span<const double> x) {
     const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
     G += r * r.transpose() / nv;
   }
+  return {c, G};
+}
+
+}  // namespace
+
+double asphericity(std::span<const double> x) {
+  const Eigen::Matrix3d G = gyration(x).second;
   return deformation_index(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(G, Eigen::EigenvaluesOnly).eigenvalues());
 }
 
@@ -120,15 +130,7 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
 
   const int nv = mesh.num_vertices();
   const auto x = g.x();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-  c /= nv;
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < nv; ++i) {
-    const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
-    G += r * r.transpose();
-  }
-  G /= nv;
+  const auto [c, G] = gyration(x);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(G);  // ascending eigenvalues
   const Eigen::Vector3d lambda = eig.eigenvalues();
   m.asphericity_gyration = deformation_index(lambda);
