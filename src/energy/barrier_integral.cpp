@@ -9,7 +9,6 @@ namespace rbc::energy {
 namespace {
 
 constexpr int kMaxSeriesTerms = 64;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 long double binomial(int n, int k) {
   if (k < 0 || k > n) return 0.0L;

@@ -12,9 +12,12 @@
 // several times cheaper per element (one Horner loop, no pow), which matters
 // because it runs ~20 000 times per energy evaluation.
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace rbc::energy {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 class BarrierIntegral {
  public:

@@ -8,14 +8,11 @@
 //  * continued: beyond a fraction c (default 0.98) of each limit, U is replaced by its C²
 //               second-order Taylor polynomial at that point, so a line search never sees inf
 //               (MINIMISER_PROBE.md §2). Inside c·limits both forms are identical.
-#include <limits>
 #include <variant>
 
 #include "energy/barrier_integral.h"
 
 namespace rbc::energy {
-
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Value and first two derivatives of a law at one δ.
 struct LawValue {

@@ -12,10 +12,6 @@ double usage(double d, double lo, double hi) {
   return 0;
 }
 
-LawValue evaluate_law(const Law& law, double d) {
-  return energy::evaluate(law, d);
-}
-
 double law_lower(const Law& law) {
   return std::visit([](const auto& l) { return l.lower(); }, law);
 }
@@ -38,7 +34,7 @@ class ElementTerm final : public Term {
 
   void vertex_energies(const Geometry& g, std::vector<double>& pv) const override {
     for (int e = 0; e < measure_.count(); ++e) {
-      const double u = (weight_.empty() ? 1.0 : weight_[e]) * evaluate_law(law_, measure_.delta(g, e)).u;
+      const double u = weight(e) * energy::evaluate(law_, measure_.delta(g, e)).u;
       if constexpr (M::on_faces) {
         for (int v : g.mesh().faces()[e]) pv[v] += u / 3;
       } else {
@@ -50,8 +46,7 @@ class ElementTerm final : public Term {
 
   void gauss_newton(const Geometry& g, BlockSink& out) const override {
     for (int e = 0; e < measure_.count(); ++e) {
-      const double w =
-          (weight_.empty() ? 1.0 : weight_[e]) * std::max(0.0, evaluate_law(law_, measure_.delta(g, e)).d2u);
+      const double w = weight(e) * std::max(0.0, energy::evaluate(law_, measure_.delta(g, e)).d2u);
       if (w == 0) continue;
       LocalGradient lg;
       LocalGradientSink sink{g, lg};
@@ -81,7 +76,6 @@ class ElementTerm final : public Term {
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
     double energy = 0;
-    const bool weighted = !weight_.empty();
     for (int e = 0; e < measure_.count(); ++e) {
       const double d = measure_.delta(g, e);
       const LawValue v = law(d);
@@ -89,7 +83,7 @@ class ElementTerm final : public Term {
         if (violation) *violation = {name(), e, d, law.lower(), law.upper()};
         return kInf;
       }
-      const double w = weighted ? weight_[e] : 1.0;
+      const double w = weight(e);
       energy += w * v.u;
       if (adj) {
         AdjointSink sink{*adj};
@@ -98,6 +92,8 @@ class ElementTerm final : public Term {
     }
     return energy;
   }
+
+  double weight(int e) const { return weight_.empty() ? 1.0 : weight_[e]; }
 
   Property prop_;
   TermForm form_;

@@ -168,8 +168,8 @@ class MembraneNlp final : public Ipopt::TNLP {
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     if (!x_.empty()) {
-      std::vector<double> g;
-      const energy::Evaluation e = model_.evaluate(x_, g = std::vector<double>(nx_));
+      std::vector<double> g(nx_);
+      const energy::Evaluation e = model_.evaluate(x_, g);
       mon_.record(iter, mon_.elapsed(), x_, e, g_, true);
     }
     if (interrupt_requested())

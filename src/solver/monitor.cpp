@@ -87,8 +87,8 @@ bool Monitor::done(const std::vector<double>& g, Result& r) const {
 }
 
 void Monitor::finish(Result& r) {
-  std::vector<double> g;
-  const energy::Evaluation e = model_.evaluate(r.x, g = std::vector<double>(r.x.size()));
+  std::vector<double> g(r.x.size());
+  const energy::Evaluation e = model_.evaluate(r.x, g);
   r.energy = e.total;
   r.per_term = e.per_term;
   if (!r.constrained) r.gnorm_inf = inf_norm(g);  // constrained: the Lagrangian's, set by the solver
