@@ -6,6 +6,7 @@ add_library(rbc_core STATIC
   util/atomic_file.cpp
   geometry/geometry.cpp
   geometry/measures.cpp
+  geometry/hessians.cpp
   energy/barrier_integral.cpp
   energy/law.cpp
   energy/parameters.cpp
@@ -36,6 +37,6 @@ target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/lbfgs.cpp solver/verlet.cpp
+add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/deflation.cpp solver/lbfgs.cpp solver/verlet.cpp
             solver/nlopt_lbfgs.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)

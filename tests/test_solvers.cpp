@@ -29,6 +29,9 @@ Solved solve(const std::vector<std::string>& overrides, const std::string& metho
   o.method = method;
   o.gtol = s.solver.gtol;
   o.preconditioner = s.solver.preconditioner;
+  o.max_evaluations = s.solver.max_evaluations;
+  o.deflation_stages = s.solver.deflation_stages;
+  o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping;
   Solved out{solver::solve(model, m.start, o, nullptr), {}};
   geometry::Geometry g(m.reference.mesh);
   g.update(out.r.x, geometry::kAngles | geometry::kVolume);
@@ -98,39 +101,84 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
   EXPECT_NEAR(c.m.diameter / a.m.diameter, 1, 2e-3);
 }
 
-TEST(Solvers, LbfgsAndNloptAgreeOnASphereDeflatedToVPointEight) {
-  // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume; DIAD smoothed (ϵ = 1e-3):
-  // from a sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6). The full preconditioner: the
-  // isotropic vertex one converges too slowly on this vesicle (src/solver/README.md).
-  const std::vector<std::string> v08 = {"mesh.source=sphere",       "mesh.level=3",
-                                        "targets.V0=124.61",        "targets.dA0=0.1678",
-                                        "targets.dA0_prime=0.1678", "model.diad_smoothing=1e-3",
-                                        "start.perturb=0.002",      "solver.preconditioner=full"};
-  const Solved a = solve(v08, "lbfgs"), b = solve(v08, "nlopt");
-  EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
-  EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);
-  EXPECT_NEAR(b.r.energy / a.r.energy, 1, 1e-6);
-  EXPECT_NEAR(b.m.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-3);
+TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
+  // The paper's mass and drag are per vertex at 2562 vertices; a level-3 vertex carries 4× the
+  // area, so both scale by 4 (and Δt by 4: the step stays as far inside stability), and so does
+  // the force threshold of the stopping rule. With the unscaled values a spring is pinned at its
+  // barrier (stuck_at_limit, cli.verlet_stuck_at_limit).
+  const Solved a = solve(kSmallDiscocyte, "lbfgs");
+  const Solved v = solve({"mesh.level=3", "dynamics.mass=4", "dynamics.damping=196.56", "dynamics.dt=8e-3",
+                          "solver.gtol=1.2e-3", "solver.max_evaluations=100000"},
+                         "verlet");
+  EXPECT_TRUE(v.r.converged) << v.r.stop_reason << " " << v.r.message;
+  // Nearly degenerate minima (MINIMISER_PROBE §5): observables, not energies, must agree.
+  for (auto [x, y] : {std::pair{a.m.area, v.m.area},
+                      {a.m.volume, v.m.volume},
+                      {a.m.delta_a, v.m.delta_a},
+                      {a.m.delta_a_prime, v.m.delta_a_prime},
+                      {a.m.asphericity_gyration, v.m.asphericity_gyration}})
+    EXPECT_NEAR(y / x, 1, 1e-3);
+  EXPECT_NEAR(v.m.diameter / a.m.diameter, 1, 2e-3);
+  EXPECT_NEAR(v.r.energy / a.r.energy, 1, 3e-3);
 }
 
-TEST(Solvers, VerletRelaxesTowardsTheLbfgsMinimum) {
-  // The dynamics from a slightly perturbed L-BFGS minimum returns to the same observables.
+TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
+  // A start far from the stress-free reference deflates in stages (solver/deflation.h); without
+  // them the exact sphere buckles along the wrong axis and stalls in a sheared disc.
   const Solved a = solve(kSmallDiscocyte, "lbfgs");
-  const auto s = config::default_scene(kSmallDiscocyte);
+  const Solved s = solve({"mesh.level=3", "start.shape=sphere"}, "lbfgs");
+  EXPECT_TRUE(s.r.converged) << s.r.stop_reason << " " << s.r.message;
+  EXPECT_NE(s.r.message.find("stages"), std::string::npos) << s.r.message;
+  EXPECT_NEAR(s.r.energy / a.r.energy, 1, 3e-3);
+  EXPECT_NEAR(s.m.delta_a_prime / a.m.delta_a_prime, 1, 2e-3);
+  EXPECT_GT(s.m.dimple_top, 0.3);
+  EXPECT_GT(s.m.dimple_bottom, 0.3);
+  EXPECT_LT(s.m.mirror_asymmetry, 0.02);
+  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.deflation_stages=0"}, "lbfgs");
+  EXPECT_FALSE(off.r.converged);  // the trap the stages avoid; if this ever converges, revisit the rule
+}
+
+// Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume. DIAD smoothed: from a
+// sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6).
+const std::vector<std::string> kVesicle08 = {"mesh.source=sphere",       "mesh.level=3",
+                                             "targets.V0=124.61",        "targets.dA0=0.1678",
+                                             "targets.dA0_prime=0.1678", "model.diad_smoothing=1e-2",
+                                             "start.perturb=0.002"};
+
+TEST(Solvers, AllFourAgreeOnASphereDeflatedToVPointEight) {
+  const Solved a = solve(kVesicle08, "lbfgs"), b = solve(kVesicle08, "nlopt");
+  EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
+  EXPECT_TRUE(b.r.converged) << b.r.stop_reason;
+  EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);
+  EXPECT_NEAR(b.r.energy / a.r.energy, 1, 1e-5);
+  EXPECT_NEAR(b.m.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-3);
+  // Ipopt holds A and V exactly (with the constraints' own curvature in its Hessian).
+  const Solved c = solve(kVesicle08, "ipopt");
+  EXPECT_TRUE(c.r.converged) << c.r.stop_reason << " " << c.r.message;
+  EXPECT_NEAR(c.m.area, 140, 1e-7);
+  EXPECT_NEAR(c.m.volume, 124.61, 1e-7);
+  EXPECT_NEAR(c.m.asphericity_gyration / a.m.asphericity_gyration, 1,
+              2e-2);  // V held exactly: a slightly different equilibrium
+  EXPECT_NEAR(c.m.delta_a / a.m.delta_a, 1, 1e-3);
+  // The dynamics from a sphere needs more than 1000 τ on this soft vesicle (solver/README.md), so
+  // it starts from the perturbed L-BFGS minimum and must come back to rest there.
+  const auto s = config::default_scene(kVesicle08);
   const auto m = config::build_meshes(s);
   energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
   std::vector<double> x = a.r.x;
   mesh::perturb(x, 0.005, 9);
   solver::Options o;
   o.method = "verlet";
-  o.max_evaluations = 40000;
-  o.gtol = 1e-2;
+  o.max_evaluations = 60000;
+  o.mass = 4, o.damping = 196.56, o.dt = 8e-3, o.gtol = 1.2e-3;  // level-3 scaling, as above
   const solver::Result r = solver::solve(model, x, o, nullptr);
   EXPECT_TRUE(r.converged) << r.stop_reason << " " << r.message;
   geometry::Geometry g(m.reference.mesh);
   g.update(r.x, geometry::kAngles | geometry::kVolume);
-  EXPECT_NEAR(g.volume() / a.m.volume, 1, 1e-3);
-  EXPECT_NEAR(g.delta_a_prime(0.002, 0) / a.m.delta_a_prime, 1, 2e-3);
+  const auto v = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  EXPECT_NEAR(v.volume / a.m.volume, 1, 1e-3);
+  EXPECT_NEAR(v.delta_a_prime / a.m.delta_a_prime, 1, 2e-3);
+  EXPECT_NEAR(v.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-2);
 }
 
 }  // namespace

@@ -351,6 +351,10 @@ const std::vector<Entry>& schema() {
         boolean("solver.ipopt_warm_start",
                 "ipopt: first find the penalty equilibrium by lbfgs, then hold A and V exactly (much faster)",
                 REF(solver.ipopt_warm_start)),
+        integer("solver.deflation_stages",
+                "lbfgs: reach V0 through this many volume targets (-1: auto, staged only for starts far "
+                "from the stress-free reference; 0: never)",
+                REF(solver.deflation_stages), -1, 100),
         real("dynamics.dt", "verlet time step", Dim::Time, REF(solver.dt), 0, big, true),
         real("dynamics.mass", "verlet particle mass", Dim::Mass, REF(solver.mass), 0, big, true),
         real("dynamics.damping", "verlet drag coefficient μ (MODEL §7)", Dim::Damping, REF(solver.damping), 0, big),

@@ -26,6 +26,10 @@ class Model {
 
   /// The same model with the pure (continued = false) or continued laws.
   Model with_continuation(bool continued) const { return Model(mesh_, reference_, params_, continued); }
+  /// The same mesh and references with other parameters (e.g. another volume target).
+  Model with_params(const ModelParams& p) const { return Model(mesh_, reference_, p, continued_); }
+  /// The stress-free coordinates the per-element references were taken from.
+  const std::vector<double>& reference() const { return reference_; }
   bool continued() const { return continued_; }
 
   const std::vector<std::unique_ptr<Term>>& terms() const { return terms_; }

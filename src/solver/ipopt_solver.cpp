@@ -7,6 +7,7 @@
 #include <set>
 
 #include "energy/measures.h"
+#include "geometry/hessians.h"
 #include "util/interrupt.h"
 
 namespace rbc::solver {
@@ -147,7 +148,7 @@ class MembraneNlp final : public Ipopt::TNLP {
     for (std::size_t k = 0; k < lifted_.size(); ++k) values[m * nx_ + k] = -1.0;
     return true;
   }
-  bool eval_h(Index, const Number* z, bool, Number obj_factor, Index, const Number*, bool, Index, Index* rows,
+  bool eval_h(Index, const Number* z, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
               Index* cols, Number* values) override {
     const Index nh = static_cast<Index>(pattern_.rows.size());
     if (!values) {
@@ -162,6 +163,16 @@ class MembraneNlp final : public Ipopt::TNLP {
     model_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_ | lifted_mask_);
     for (std::size_t k = 0; k < lifted_.size(); ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
+    // The exact curvature of the hard A and V constraints, λ_k ∇²c_k: without it Ipopt's steps
+    // ignore how the constraint surface bends and it can end at "acceptable" (‖∇L‖∞ ~ 1e-3) on
+    // vesicles. ΔA's (bilayer couple) is left out: it is not needed for convergence here.
+    const std::span<const double> x(z, nx_);
+    for (std::size_t k = 0; k < hard_.size(); ++k) {
+      HessianSink constraint(pattern_, values, lambda[k]);
+      const geometry::HessianBlock add = [&constraint](int a, int b, const double* m) { constraint.add(a, b, m); };
+      if (hard_[k].property == energy::Property::TotalArea) geometry::total_area_hessian(model_.mesh(), x, add);
+      if (hard_[k].property == energy::Property::Volume) geometry::volume_hessian(model_.mesh(), x, add);
+    }
     return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,

@@ -1,6 +1,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "solver/deflation.h"
 #include "solver/ipopt_solver.h"
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
@@ -16,8 +17,13 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   energy::Model& model = pure ? *pure : continued;
   Monitor mon(model, o, progress);
   Result r;
+  // The minimiser starts (lbfgs, and Ipopt's warm phase) deflate in stages from far starts.
+  std::string note;
+  const int stages =
+      o.method == "lbfgs" || (o.method == "ipopt" && o.ipopt_warm_start) ? deflation_stages(continued, x0, o) : 0;
+  const std::vector<double> start = stages > 1 ? deflate(continued, x0, o, stages, progress, mon, note) : x0;
   if (o.method == "lbfgs")
-    r = lbfgs(model, x0, o, mon);
+    r = lbfgs(model, start, o, mon);
   else if (o.method == "nlopt")
     r = nlopt_lbfgs(model, x0, o, mon);
   else if (o.method == "verlet")
@@ -27,19 +33,18 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
     // the constraints' curvature, so from the stress-free state it needs ~40x more iterations
     // (level 3: 188 Ipopt iterations, 18 s cold; 3 iterations, 0.5 s warm). Phase 2: Ipopt with
     // A = A0 and V = V0 held exactly.
-    std::vector<double> start = x0;
+    std::vector<double> ipopt_start = start;
     if (o.ipopt_warm_start) {
       Monitor warm(continued, o, progress);
-      const Result w = lbfgs(continued, x0, o, warm);
-      start = w.x;
+      const Result w = lbfgs(continued, start, o, warm);
+      ipopt_start = w.x;
       mon.add_evaluations(warm.evaluations());
-      r.message = "warm start: " + std::to_string(warm.evaluations()) + " L-BFGS evaluations (" + w.stop_reason + "); ";
+      note += "warm start: " + std::to_string(warm.evaluations()) + " L-BFGS evaluations (" + w.stop_reason + "); ";
     }
-    const std::string warm_note = r.message;
-    r = ipopt(model, start, o, mon);
-    r.message = warm_note + r.message;
+    r = ipopt(model, ipopt_start, o, mon);
   } else
     throw std::invalid_argument("unknown solver '" + o.method + "'");
+  r.message = note + r.message;
   r.method = o.method;
   mon.finish(r);
   return r;

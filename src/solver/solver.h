@@ -18,7 +18,8 @@ struct Options {
   double sigma = 1.0;                     // shift of the Gauss–Newton preconditioner (ε/µm²)
   std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
   bool constrain_delta_a = false;
-  bool ipopt_warm_start = true;                               // ipopt: start from the L-BFGS penalty equilibrium
+  bool ipopt_warm_start = true;  // ipopt: start from the L-BFGS penalty equilibrium
+  int deflation_stages = -1;     // lbfgs: volume targets stepped from the start's V to V0 (−1: auto, solve.cpp)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
   int record_every = 1;                                       // history row every N iterations (verlet: steps)
 };
