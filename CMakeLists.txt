@@ -11,6 +11,8 @@ endif()
 
 option(RBC_WARNINGS_AS_ERRORS "Treat warnings in rbcshape's own code as errors" OFF)
 option(RBC_BUILD_TESTS "Build the test suite" ON)
+option(RBC_OPENMP "Parallel energy evaluation on meshes of >= 10k vertices (util/parallel.h)" ON)
+option(RBC_BUILD_BENCH "Build the microbenchmarks (tools/bench)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
@@ -32,6 +34,9 @@ endif()
 configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.h @ONLY)
 
 add_subdirectory(src)
+if(RBC_BUILD_BENCH)
+  add_subdirectory(tools/bench)
+endif()
 if(RBC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

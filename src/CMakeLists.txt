@@ -16,6 +16,10 @@ add_library(rbc_core STATIC
 )
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings)
+if(RBC_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(rbc_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
 
 # The one CGAL translation unit, behind a plain-array header (compile cost and licence contained here).
 add_library(rbc_cgal STATIC mesh/cgal_tools.cpp)

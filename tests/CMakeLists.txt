@@ -14,6 +14,7 @@ add_executable(rbc_tests
   test_config.cpp
   test_solvers.cpp
   test_hessians.cpp
+  test_parallel.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest_main rbc_warnings)
 target_compile_definitions(rbc_tests PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -50,6 +50,12 @@ BarrierIntegral::BarrierIntegral(double lower, double upper, int n) : lo_(lower)
   }
   cp_.assign(cp.begin(), cp.end());
   cq_.assign(cq.begin(), cq.end());
+  wp_.assign(n + 1, 0.0);
+  wq_.assign(n + 1, 0.0);
+  for (int i = 2; i <= n; ++i) {
+    wp_[i] = static_cast<double>(cp[i] * std::pow(-L, 1.0L - i) / (1.0L - i));
+    wq_[i] = static_cast<double>(cq[i] * std::pow(U, 1.0L - i) / (1.0L - i));
+  }
 
   // Series: g = 1/(c0 + c1 ψ − ψ²) with c0 = −LU, c1 = L + U; then (1 + g)^n; Φ = Σ H_k δ^(k+2)/(k+2).
   const long double c0 = -L * U, c1 = L + U;
@@ -92,20 +98,32 @@ double BarrierIntegral::phi_series(double d) const {
       terms = bin_terms_[b];
       break;
     }
-  double s = 0.0;
-  for (int k = terms - 1; k >= 0; --k) s = s * d + series_[k];
-  return s * d * d;
+  // Even and odd coefficients as two independent Horner chains in δ²: half the dependent
+  // multiply–add latency of one chain (the loop was a third of an evaluation's time).
+  const double d2 = d * d;
+  double even = 0.0, odd = 0.0;
+  int k = terms - 1;
+  if (k % 2 == 0) even = series_[k--];
+  for (; k > 0; k -= 2) {
+    odd = odd * d2 + series_[k];
+    even = even * d2 + series_[k - 1];
+  }
+  return (even + d * odd) * d2;
 }
 
 double BarrierIntegral::phi_closed(double d) const {
   if (!(d > lo_ && d < hi_)) return kInf;
-  const double lp = std::log1p(d / -lo_);  // ln(p/p0), p = δ − δL
-  const double lq = std::log1p(-d / hi_);  // ln(q/q0), q = δU − δ
-  double s = 0.5 * d * d + cp_[1] * lp - cq_[1] * lq;
+  // p/p0 = 1 + x and q/q0 = 1 + y. For i ≥ 2 the pieces (p/p0)^(1−i) − 1 are written as
+  // (r − 1)(1 + r + … + r^(i−2)), r = p0/p, with r − 1 = −x r: rational and free of cancellation,
+  // so no pow or expm1 per element (they were a third of an evaluation's time).
+  const double x = d / -lo_, y = -d / hi_;
+  double s = 0.5 * d * d + cp_[1] * std::log1p(x) - cq_[1] * std::log1p(y);
+  const double rp = 1.0 / (1.0 + x), rq = 1.0 / (1.0 + y), dp = -x * rp, dq = -y * rq;
+  double sum_p = 1.0, sum_q = 1.0, pow_p = 1.0, pow_q = 1.0;
   for (int i = 2; i <= n_; ++i) {
-    const double e = 1.0 - i;
-    s += cp_[i] * std::pow(-lo_, e) * std::expm1(e * lp) / e;
-    s -= cq_[i] * std::pow(hi_, e) * std::expm1(e * lq) / e;
+    s += wp_[i] * dp * sum_p - wq_[i] * dq * sum_q;
+    pow_p *= rp, pow_q *= rq;
+    sum_p += pow_p, sum_q += pow_q;
   }
   return s;
 }
@@ -113,25 +131,6 @@ double BarrierIntegral::phi_closed(double d) const {
 double BarrierIntegral::phi(double d) const {
   if (!(d > lo_ && d < hi_)) return kInf;
   return std::abs(d) <= series_radius_ ? phi_series(d) : phi_closed(d);
-}
-
-double BarrierIntegral::force(double d) const {
-  if (!(d > lo_ && d < hi_)) return d > 0 ? kInf : -kInf;
-  const double base = 1.0 + 1.0 / ((d - lo_) * (hi_ - d));
-  double b = 1.0;
-  for (int i = 0; i < n_; ++i) b *= base;
-  return d * b;
-}
-
-double BarrierIntegral::stiffness(double d) const {
-  if (!(d > lo_ && d < hi_)) return kInf;
-  const double p = d - lo_, q = hi_ - d;
-  const double g = 1.0 / (p * q);
-  const double base = 1.0 + g;
-  double b1 = 1.0;  // base^(n-1)
-  for (int i = 1; i < n_; ++i) b1 *= base;
-  const double dg = (p - q) * g * g;
-  return b1 * base + n_ * d * b1 * dg;
 }
 
 }  // namespace rbc::energy

@@ -31,9 +31,25 @@ class BarrierIntegral {
   /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU).
   double phi(double d) const;
   /// f(δ) = dΦ/dδ; +inf / −inf outside the limits.
-  double force(double d) const;
-  /// f′(δ) = d²Φ/dδ²; +inf outside the limits.
-  double stiffness(double d) const;
+  double force(double d) const {
+    if (!(d > lo_ && d < hi_)) return d > 0 ? kInf : -kInf;
+    const double base = 1.0 + 1.0 / ((d - lo_) * (hi_ - d));
+    double b = 1.0;
+    for (int i = 0; i < n_; ++i) b *= base;
+    return d * b;
+  }
+  /// f′(δ) = d²Φ/dδ²; +inf outside the limits. Inline (as force), so that callers that use only
+  /// U and U′ do not pay for it.
+  double stiffness(double d) const {
+    if (!(d > lo_ && d < hi_)) return kInf;
+    const double p = d - lo_, q = hi_ - d;
+    const double g = 1.0 / (p * q);
+    const double base = 1.0 + g;
+    double b1 = 1.0;  // base^(n-1)
+    for (int i = 1; i < n_; ++i) b1 *= base;
+    const double dg = (p - q) * g * g;
+    return b1 * base + n_ * d * b1 * dg;
+  }
   /// Nonlinearity ratio r = 1 + 1/((−δL)δU): the linear modulus is K = k̂ r^n (Eq. 20).
   double ratio() const { return 1.0 + 1.0 / (-lo_ * hi_); }
 
@@ -50,6 +66,7 @@ class BarrierIntegral {
   std::array<double, 8> bin_radius_{};
   std::array<int, 8> bin_terms_{};
   std::vector<double> cp_, cq_;  // closed form: Σ_i cp_[i] ∫p^-i + Σ_j cq_[j] ∫q^-j, i,j = 1..n
+  std::vector<double> wp_, wq_;  // cp_[i] (−δL)^(1−i)/(1−i), cq_[i] δU^(1−i)/(1−i), i ≥ 2
 };
 
 }  // namespace rbc::energy

@@ -26,7 +26,8 @@ WlcPowLaw::WlcPowLaw(double ks, double l0, double x0, int q, bool continued, dou
 LawValue WlcPowLaw::raw(double d) const {
   if (!(d > lower() && d < upper())) return {kInf, d > 0 ? kInf : -kInf, kInf};
   const double s = x0_ * (1 + d), om = 1 - s, r = 1 + d;
-  const double pow_q = std::pow(r, -q_);  // (1+δ)^(−q)
+  double pow_q = 1.0 / r;  // (1+δ)^(−q) by repeated products: std::pow was a third of the spring's cost
+  for (int i = 1; i < q_; ++i) pow_q /= r;
   const double pow_energy = q_ == 1 ? -std::log(r) : r * pow_q / (q_ - 1);
   return {kbt_p_ * ((3 * s * s - 2 * s * s * s) / (4 * x0_ * om) + c_ * pow_energy),
           kbt_p_ * (1 / (4 * om * om) - 0.25 + s - c_ * pow_q),

@@ -24,6 +24,7 @@ struct AdjointSink {
   void length(int j, double c) { adj.dl[j] += c; }
   void angle(int j, double c) { adj.dtheta[j] += c; }
   void area(int t, double c) { adj.da[t] += c; }
+  void edge_area(int j, double c) { adj.ds[j] += c; }  // c·(∇a_A + ∇a_B) of edge j's faces
   void volume(double c) { adj.dV += c; }
 };
 
@@ -64,6 +65,10 @@ struct LocalGradientSink {
     g.area_gradient(t, k);
     const mesh::Face& f = g.mesh().faces()[t];
     out.add(f[0], k, c), out.add(f[1], k + 3, c), out.add(f[2], k + 6, c);
+  }
+  void edge_area(int j, double c) {
+    area(g.mesh().edges()[j].fa, c);
+    area(g.mesh().edges()[j].fb, c);
   }
 };
 
@@ -106,10 +111,7 @@ struct EdgeCurvature {
     const double s = g.edge_area(j), l = g.length(j), t = g.angle(j), k = c / mc;
     sink.angle(j, k * l / s);
     sink.length(j, k * t / s);
-    const double ds = -k * t * l / (s * s) / 3.0;  // a^s = (a_A + a_B)/3
-    const mesh::Edge& e = g.mesh().edges()[j];
-    sink.area(e.fa, ds);
-    sink.area(e.fb, ds);
+    sink.edge_area(j, -k * t * l / (s * s) / 3.0);  // a^s = (a_A + a_B)/3
   }
 };
 
@@ -129,10 +131,7 @@ struct BendingDensity {
     const double s = g.edge_area(j), rs = std::sqrt(s), l = g.length(j), t = g.angle(j);
     sink.angle(j, c * l / rs);
     sink.length(j, c * t / rs);
-    const double ds = c * (-0.5 * t * l / (s * rs) - 0.5 * m0 / rs) / 3.0;
-    const mesh::Edge& e = g.mesh().edges()[j];
-    sink.area(e.fa, ds);
-    sink.area(e.fb, ds);
+    sink.edge_area(j, c * (-0.5 * t * l / (s * rs) - 0.5 * m0 / rs) / 3.0);
   }
 };
 

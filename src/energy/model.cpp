@@ -28,7 +28,6 @@ Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, in
 
 Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> grad, unsigned mask) {
   Evaluation out;
-  out.per_term.assign(terms_.size(), 0.0);
   unsigned needs = 0;
   for (std::size_t i = 0; i < terms_.size(); ++i)
     if (mask & (1u << i)) needs |= terms_[i]->needs();
@@ -38,6 +37,7 @@ Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> g
     std::fill(adj_.dl.begin(), adj_.dl.end(), 0.0);
     std::fill(adj_.dtheta.begin(), adj_.dtheta.end(), 0.0);
     std::fill(adj_.da.begin(), adj_.da.end(), 0.0);
+    std::fill(adj_.ds.begin(), adj_.ds.end(), 0.0);
     adj_.dV = 0;
   }
   for (std::size_t i = 0; i < terms_.size(); ++i) {

@@ -2,6 +2,7 @@
 // The model of a scene: the list of terms it switches on, evaluated on one shared geometry.
 // Absent terms are never built, so they cost nothing; the geometry computes only what the
 // present terms need, once per evaluation, and one chain-rule pass gives the gradient.
+#include <array>
 #include <memory>
 #include <span>
 #include <string>
@@ -13,8 +14,10 @@ namespace rbc::energy {
 
 struct Evaluation {
   double total = 0;
-  std::vector<double> per_term;  // same order as Model::terms()
-  bool feasible = true;          // false: some element outside its limits (pure laws only)
+  // Same order as Model::terms() (at most seven, so no allocation per evaluation); the entries
+  // past terms().size() stay 0.
+  std::array<double, kAllProperties.size()> per_term{};
+  bool feasible = true;  // false: some element outside its limits (pure laws only)
   Violation violation;
 };
 

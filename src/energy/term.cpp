@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/parallel.h"
+
 namespace rbc::energy {
 namespace {
 
@@ -73,24 +75,27 @@ class ElementTerm final : public Term {
   }
 
  private:
+  // Each element writes only its own adjoint entries, so the loop may run in parallel; an
+  // element past a limit makes the sum +inf, and the first such element is then named.
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
-    double energy = 0;
-    for (int e = 0; e < measure_.count(); ++e) {
-      const double d = measure_.delta(g, e);
-      const LawValue v = law(d);
-      if (!std::isfinite(v.u)) {
-        if (violation) *violation = {name(), e, d, law.lower(), law.upper()};
-        return kInf;
-      }
+    const double energy = parallel::sum(measure_.count(), g.parallel(), [&](int e) {
+      const LawValue v = law(measure_.delta(g, e));
+      if (!std::isfinite(v.u)) return kInf;
       const double w = weight(e);
-      energy += w * v.u;
       if (adj) {
         AdjointSink sink{*adj};
         measure_.chain(g, e, w * v.du, sink);
       }
-    }
-    return energy;
+      return w * v.u;
+    });
+    if (std::isfinite(energy)) return energy;
+    for (int e = 0; e < measure_.count(); ++e)
+      if (const double d = measure_.delta(g, e); !std::isfinite(law(d).u)) {
+        if (violation) *violation = {name(), e, d, law.lower(), law.upper()};
+        break;
+      }
+    return kInf;
   }
 
   double weight(int e) const { return weight_.empty() ? 1.0 : weight_[e]; }

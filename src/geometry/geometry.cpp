@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "util/parallel.h"
+
 namespace rbc::geometry {
 namespace {
 
@@ -25,12 +27,14 @@ inline void axpy(double s, const double* a, double* out) {
 void Adjoint::reset(const mesh::TriMesh& m) {
   dl.assign(m.num_edges(), 0.0);
   dtheta.assign(m.num_edges(), 0.0);
+  ds.assign(m.num_edges(), 0.0);
   da.assign(m.num_faces(), 0.0);
   dV = 0;
 }
 
 Geometry::Geometry(const mesh::TriMesh& mesh)
     : mesh_(mesh),
+      parallel_(mesh.num_vertices() >= parallel::kThresholdVertices && parallel::max_threads() > 1),
       len_(mesh.num_edges()),
       unit_(3 * mesh.num_edges()),
       normal_(3 * mesh.num_faces()),
@@ -43,16 +47,15 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
   if (needs & kLengths)
-    for (int j = 0; j < mesh_.num_edges(); ++j) {
+    parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
       double* e = &unit_[3 * j];
       sub(&x[3 * edges[j].v2], &x[3 * edges[j].v1], e);
-      const double l = std::sqrt(dot(e, e));
+      const double l = std::sqrt(dot(e, e)), inv = 1.0 / l;
       len_[j] = l;
-      e[0] /= l, e[1] /= l, e[2] /= l;
-    }
+      e[0] *= inv, e[1] *= inv, e[2] *= inv;
+    });
   if (needs & (kAreas | kVolume)) {
-    double vol = 0;
-    for (int t = 0; t < mesh_.num_faces(); ++t) {
+    const double vol = parallel::sum(mesh_.num_faces(), parallel_, [&](int t) {
       const double *p = &x[3 * faces[t][0]], *q = &x[3 * faces[t][1]], *r = &x[3 * faces[t][2]];
       double u[3], w[3], n[3], qr[3];
       sub(q, p, u);
@@ -60,19 +63,20 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       cross(u, w, n);
       const double nn = std::sqrt(dot(n, n));
       area_[t] = 0.5 * nn;
-      for (int k = 0; k < 3; ++k) normal_[3 * t + k] = n[k] / nn;
+      const double inv = 1.0 / nn;
+      for (int k = 0; k < 3; ++k) normal_[3 * t + k] = n[k] * inv;
       cross(q, r, qr);
-      vol += dot(p, qr);
-    }
+      return dot(p, qr);
+    });
     volume_ = vol / 6.0;
   }
   if (needs & kAngles)
-    for (int j = 0; j < mesh_.num_edges(); ++j) {
+    parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
       const double *na = &normal_[3 * edges[j].fa], *nb = &normal_[3 * edges[j].fb];
       double c[3];
       cross(na, nb, c);
       theta_[j] = std::atan2(dot(c, &unit_[3 * j]), dot(na, nb));
-    }
+    });
 }
 
 double Geometry::total_area() const {
@@ -147,8 +151,14 @@ void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
       axpy(d, k + 9, &g[3 * E.w4]);
     }
   }
+  const std::vector<double>* da = &adj.da;
+  if (!adj.ds.empty()) {
+    da_ = adj.da;
+    for (int j = 0; j < mesh_.num_edges(); ++j) da_[edges[j].fa] += adj.ds[j], da_[edges[j].fb] += adj.ds[j];
+    da = &da_;
+  }
   for (int t = 0; t < mesh_.num_faces(); ++t)
-    if (const double d = adj.da[t]; d != 0) {
+    if (const double d = (*da)[t]; d != 0) {
       area_gradient(t, k);
       for (int v = 0; v < 3; ++v) axpy(d, k + 3 * v, &g[3 * faces[t][v]]);
     }

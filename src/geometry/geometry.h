@@ -19,7 +19,9 @@ enum Needs : unsigned { kLengths = 1, kAreas = 2, kAngles = 4, kVolume = 8 };
 
 /// ∂U/∂(primitive): one entry per edge (l, θ), per face (a), and the volume.
 struct Adjoint {
-  std::vector<double> dl, dtheta, da;
+  // ds: per edge, the adjoint of the edge's two faces together (c·(∇a_A + ∇a_B)), so that a
+  // per-edge term writes only its own entries and the edge loop can run in parallel.
+  std::vector<double> dl, dtheta, da, ds;
   double dV = 0;
   void reset(const mesh::TriMesh& m);
 };
@@ -32,6 +34,8 @@ class Geometry {
   void update(std::span<const double> x, unsigned needs);
 
   const mesh::TriMesh& mesh() const { return mesh_; }
+  /// Whether loops over this mesh's elements run on several threads (util/parallel.h).
+  bool parallel() const { return parallel_; }
   std::span<const double> x() const { return x_; }
   double length(int j) const { return len_[j]; }
   double angle(int j) const { return theta_[j]; }
@@ -55,11 +59,13 @@ class Geometry {
 
  private:
   const mesh::TriMesh& mesh_;
+  bool parallel_;
   std::span<const double> x_;
   std::vector<double> len_, unit_;     // per edge: l, ê (3)
   std::vector<double> normal_, area_;  // per face: unit normal n (3), a
   std::vector<double> theta_;          // per edge
   double volume_ = 0;
+  mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
 /// |θ|_ϵ and its derivative (the optional DIAD smoothing of MODEL §6; ϵ = 0 is the exact |θ|).

@@ -41,7 +41,7 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   r.evaluations = evaluations_;
   r.time = time;
   r.energy = e.total;
-  r.per_term = e.per_term;
+  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + model_.terms().size());
   r.gnorm_inf = inf_norm(g);
   r.area = geom_now.total_area();
   r.volume = geom_now.volume();
@@ -90,7 +90,7 @@ void Monitor::finish(Result& r) {
   std::vector<double> g(r.x.size());
   const energy::Evaluation e = model_.evaluate(r.x, g);
   r.energy = e.total;
-  r.per_term = e.per_term;
+  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + model_.terms().size());
   if (!r.constrained) r.gnorm_inf = inf_norm(g);  // constrained: the Lagrangian's, set by the solver
   r.evaluations = evaluations_;
   r.wall_time = elapsed();

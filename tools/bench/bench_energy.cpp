@@ -1,0 +1,105 @@
+// Microbenchmarks of the hot path (issue: speed): energy and energy + gradient of each term and
+// of the whole classic and nonlinear models, the preconditioner build and apply, at icosphere
+// levels 3–6 (642 … 40962 vertices). Each reports the cost per vertex (counter ns_per_vertex),
+// so linear scaling shows as a flat counter. Not a test: tools/bench_speed turns the output into
+// the target table and the cost-vs-vertices slope.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "energy/model.h"
+#include "mesh/shapes.h"
+#include "solver/preconditioner.h"
+
+using namespace rbc;
+
+namespace {
+
+// A state away from the reference, so every law works off its minimum: the SFS with 0.01 µm
+// uniform noise (the gradient-check state of the model tests).
+struct Case {
+  mesh::Surface sfs;
+  std::vector<double> x;
+  explicit Case(int level) : sfs(mesh::stress_free_spheroid(level, 140, 0.94)), x(sfs.x) { mesh::perturb(x, 0.01, 7); }
+};
+
+const Case& case_at(int level) {
+  static std::unique_ptr<Case> cases[8];
+  if (!cases[level]) cases[level] = std::make_unique<Case>(level);
+  return *cases[level];
+}
+
+energy::ModelParams params(energy::TermForm form, int only = -1) {
+  energy::ModelParams p;
+  for (int i = 0; i < 7; ++i) p.form[i] = only < 0 || i == only ? form : energy::TermForm::Off;
+  return p;
+}
+
+void per_vertex(benchmark::State& state, int vertices) {
+  state.counters["vertices"] = vertices;
+  state.counters["ns_per_vertex"] =
+      benchmark::Counter(vertices, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// Args: level, form (1 classic, 2 nonlinear), term (−1: all seven), gradient (0/1).
+void BM_Evaluate(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  const auto form = static_cast<energy::TermForm>(state.range(1));
+  energy::Model model(c.sfs.mesh, c.sfs.x, params(form, static_cast<int>(state.range(2))), true);
+  std::vector<double> g(state.range(3) ? model.dimension() : 0);
+  for (auto _ : state) benchmark::DoNotOptimize(model.evaluate(c.x, g).total);
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+void models(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"level", "form", "term", "grad"});
+  for (int level = 3; level <= 6; ++level)
+    for (int form : {1, 2})
+      for (int grad : {0, 1}) b->Args({level, form, -1, grad});
+}
+
+void terms(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"level", "form", "term", "grad"});
+  for (int form : {1, 2})
+    for (int term = 0; term < 7; ++term)
+      for (int grad : {0, 1}) b->Args({4, form, term, grad});
+}
+
+// Args: level, kind (0 vertex, 1 full).
+void BM_PreconditionerBuild(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
+  solver::Preconditioner P(model, 1.0,
+                           state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
+  for (auto _ : state) benchmark::DoNotOptimize(P.rebuild(c.x));
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+void BM_PreconditionerApply(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
+  solver::Preconditioner P(model, 1.0, solver::PreconditionerKind::Vertex);
+  P.rebuild(c.x);
+  std::vector<double> v(c.x), out;
+  for (auto _ : state) {
+    P.apply(v, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Evaluate)->Apply(models)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Evaluate)->Name("BM_Term")->Apply(terms)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PreconditionerBuild)
+    ->ArgNames({"level", "full"})
+    ->Args({3, 0})
+    ->Args({4, 0})
+    ->Args({5, 0})
+    ->Args({6, 0})
+    ->Args({4, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PreconditionerApply)->ArgName("level")->DenseRange(3, 6)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
