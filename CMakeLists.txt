@@ -13,6 +13,7 @@ option(RBC_WARNINGS_AS_ERRORS "Treat warnings in rbcshape's own code as errors" 
 option(RBC_BUILD_TESTS "Build the test suite" ON)
 option(RBC_OPENMP "Parallel energy evaluation on meshes of >= 10k vertices (util/parallel.h)" ON)
 option(RBC_BUILD_BENCH "Build the microbenchmarks (tools/bench)" ON)
+option(RBC_FUZZ "Build the libFuzzer harnesses (clang; tools/fuzz sets this up)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
@@ -36,6 +37,9 @@ configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.
 add_subdirectory(src)
 if(RBC_BUILD_BENCH)
   add_subdirectory(tools/bench)
+endif()
+if(RBC_FUZZ)
+  add_subdirectory(tools/fuzz)
 endif()
 if(RBC_BUILD_TESTS)
   enable_testing()

@@ -2,6 +2,7 @@ find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 
 add_executable(rbc_tests
+  main.cpp
   test_barrier.cpp
   test_laws.cpp
   test_coefficients.cpp
@@ -16,7 +17,11 @@ add_executable(rbc_tests
   test_hessians.cpp
   test_parallel.cpp
 )
-target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest_main rbc_warnings)
+target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest rbc_warnings)
+option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
+if(RBC_TRAP_FP)
+  target_compile_definitions(rbc_tests PRIVATE RBC_TRAP_FP)
+endif()
 target_compile_definitions(rbc_tests PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(rbc_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
@@ -49,6 +54,7 @@ add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --
 set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRUE)
 rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
 rbc_cli_test(run_interrupted "interrupted cleanly after" ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh ${RBC} ${C}/discocyte.toml)
+rbc_cli_test(run_resumed "resumed: verlet energy equal" ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh ${RBC} ${C}/discocyte.toml)
 rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")

@@ -25,6 +25,7 @@ struct RunArgs {
   SceneArgs scene;
   std::string out;     // --out DIR
   std::string solver;  // --solver; empty: the scene's solver.method
+  std::string resume;  // --resume DIR: continue the run in DIR from its checkpoint
   bool quiet = false, verbose = false, plot = true;
 };
 int run(const RunArgs& a);

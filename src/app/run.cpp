@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
+#include "app/checkpoint_file.h"
 #include "app/run_output.h"
 #include "app/scene_input.h"
 #include "util/atomic_file.h"
@@ -29,6 +32,7 @@ solver::Options options_for(const config::Scene& s, const std::string& method) {
   o.deflation_stages = s.solver.deflation_stages;
   o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping, o.t_max = s.solver.t_max;
   o.record_every = o.method == "verlet" ? 100 : 1;
+  o.checkpoint_every = s.solver.checkpoint_every;
   return o;
 }
 
@@ -62,14 +66,65 @@ struct Execution {
   std::unique_ptr<config::SceneMeshes> meshes;
   std::unique_ptr<energy::Model> model;
   solver::Result result;
+  std::string earlier_history;  // --resume: the rows the interrupted run had written
 };
 
-Execution execute(const RunArgs& a, const std::string& method) {
+// The keys a resumed run may change: how long it may go on and how often it saves.
+bool resumable_override(const std::string& kv) {
+  for (const char* k : {"solver.max_evaluations=", "solver.t_max=", "solver.checkpoint_every="})
+    if (kv.rfind(k, 0) == 0) return true;
+  return false;
+}
+
+// The data rows of a run folder's history.csv (comment and header lines dropped).
+std::string history_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, rows;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {
+      header_seen = true;
+      continue;
+    }
+    rows += line + "\n";
+  }
+  return rows;
+}
+
+// Solves the scene of `a` (or, with --resume, the run in a.resume) and checkpoints into `dir`.
+Execution execute(const RunArgs& a, const std::string& method, const std::string& dir) {
   Execution ex;
-  ex.scene = load(a.scene);
+  SceneArgs scene_args = a.scene;
+  if (!a.resume.empty()) {
+    if (!a.scene.scene.empty() || !method.empty() || !a.scene.mesh.empty())
+      throw InputError("--resume " + a.resume +
+                       ": the run folder's config.toml is the scene; give no SCENE, --solver or --mesh");
+    for (const std::string& kv : a.scene.overrides)
+      if (!resumable_override(kv))
+        throw InputError(
+            "--resume: --set " + kv +
+            " would change the run; only solver.max_evaluations, solver.t_max and solver.checkpoint_every may");
+    scene_args.scene = a.resume + "/config.toml";
+  }
+  ex.scene = load(scene_args);
   if (!method.empty()) ex.scene.solver.method = method;
-  const solver::Options o = options_for(ex.scene, method);
+  solver::Options o = options_for(ex.scene, method);
   ex.meshes = std::make_unique<config::SceneMeshes>(build_meshes(ex.scene, a.scene.mesh));
+  const int vertices = ex.meshes->reference.mesh.num_vertices();
+  solver::Checkpoint resumed;
+  if (!a.resume.empty()) {
+    resumed = read_checkpoint(a.resume + "/checkpoint.bin", vertices);
+    if (resumed.method != o.method)
+      throw InputError(a.resume + "/checkpoint.bin: written by solver '" + resumed.method + "', the config names '" +
+                       o.method + "'");
+    o.resume = &resumed;
+    ex.earlier_history = history_rows(a.resume + "/history.csv");
+  }
+  std::filesystem::create_directories(dir);
+  o.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
+    write_checkpoint(path, c, vertices);
+  };
   const auto& ref = ex.meshes->reference;
   // A start outside a barrier limit is refused: the pure laws must be finite there.
   {
@@ -98,9 +153,10 @@ void print_outcome(const solver::Result& r, const std::string& dir) {
 }  // namespace
 
 int run(const RunArgs& a) {
-  Execution ex = execute(a, a.solver);
-  const std::string dir = run_folder(ex.scene, a.out);
-  write_run(dir, ex.scene, *ex.model, ex.result, a.plot);
+  std::string dir = a.resume;
+  if (dir.empty()) dir = run_folder(load(a.scene), a.out);
+  Execution ex = execute(a, a.solver, dir);
+  write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
   if (!a.quiet) print_outcome(ex.result, dir);
   return run_exit_code(ex.result);
 }
@@ -131,7 +187,7 @@ int compare(const CompareArgs& a) {
   const config::Scene s = load(a.run.scene);
   const std::string base = run_folder(s, a.run.out);
   for (const std::string& method : {a.first, a.second}) {
-    runs.push_back(execute(a.run, method));
+    runs.push_back(execute(a.run, method, base + "/" + method));
     summaries.push_back(
         write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
     if (interrupt_requested()) return kInterrupted;

@@ -34,13 +34,14 @@ nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-std::string history_csv(const energy::Model& model, const solver::Result& r) {
+std::string history_csv(const energy::Model& model, const solver::Result& r, const std::string& earlier) {
   std::ostringstream out;
   out.precision(12);
   out << "# units: energy ε, length µm, gradient ε/µm; time: verlet τ, minimisers wall seconds\n";
   out << "iteration,evaluations,time,energy";
   for (const auto& t : model.terms()) out << ",energy_" << t->name();
   out << ",gradient_inf,area,volume,delta_a,delta_a_prime,asphericity,mean_length,mean_area,mean_curvature\n";
+  out << earlier;
   for (const auto& h : r.history) {
     out << h.iteration << ',' << h.evaluations << ',' << h.time << ',' << h.energy;
     for (double e : h.per_term) out << ',' << e;
@@ -102,11 +103,11 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
-                         bool plot) {
+                         bool plot, const std::string& earlier_history) {
   fs::create_directories(dir);
   const fs::path d(dir);
   write_file_atomic((d / "config.toml").string(), config::to_toml(s, false));
-  write_file_atomic((d / "history.csv").string(), history_csv(model, r));
+  write_file_atomic((d / "history.csv").string(), history_csv(model, r, earlier_history));
   mesh::write_mesh((d / "final.ply").string(), model.mesh(), r.x);
 
   // Per-vertex data for ParaView: mean edge curvature m (= 2H), force −∇U, energy of each term.

@@ -18,8 +18,9 @@ std::string run_folder(const config::Scene& s, const std::string& out_option);
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
 
 /// Writes every output file of the run into `dir` (created if needed). Returns the summary.
+/// earlier_history: rows of a run this one resumed, kept ahead of its own in history.csv.
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
-                         bool plot);
+                         bool plot, const std::string& earlier_history = "");
 
 /// Exit code of a run: 0 converged, 3 not converged, 4 interrupted.
 int run_exit_code(const solver::Result& r);

@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
   add_run_options(c_run, ra);
   c_run->add_option("--solver", ra.solver, "lbfgs | nlopt | ipopt | verlet (default: solver.method)")
       ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}));
+  c_run
+      ->add_option("--resume", ra.resume,
+                   "continue the run in this folder from its checkpoint.bin (after an interruption or a budget "
+                   "stop); its config.toml is the scene")
+      ->check(CLI::ExistingDirectory);
 
   CompareArgs ca;
   auto* c_cmp = app.add_subcommand("compare", "run two solvers on one scene and compare shapes, measures and cost");

@@ -1,5 +1,7 @@
 #include "config/scene.h"
 
+#include <unistd.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -341,6 +343,10 @@ const std::vector<Entry>& schema() {
         integer("solver.max_evaluations", "give up (not converged) after this many energy evaluations",
                 REF(solver.max_evaluations), 1, 1000000000),
         integer("solver.memory", "L-BFGS history length", REF(solver.memory), 1, 100),
+        integer("solver.checkpoint_every",
+                "iterations (verlet: steps) between checkpoints in the run folder, for run --resume; 0: only "
+                "the final one",
+                REF(solver.checkpoint_every), 0, 1000000000),
         integer("solver.precondition_every", "iterations between preconditioner rebuilds",
                 REF(solver.precondition_every), 1, 100000),
         word("solver.preconditioner",
@@ -478,11 +484,17 @@ Scene read_table(toml::table& t, Context& c) {
     c.fail("mesh.file", find(t, "mesh.source"), "mesh.source = \"file\" needs mesh.file");
   if (s.start.shape == "file" && s.start.file.empty())
     c.fail("start.file", find(t, "start.shape"), "start.shape = \"file\" needs start.file");
-  // Paths in the file are relative to the file.
+  // Paths in the file are relative to the file; they are kept absolute, so that the resolved
+  // config.toml of a run folder (read again by `run --resume`) names the same files.
   const auto slash = c.file.rfind('/');
   const std::string dir = slash == std::string::npos ? "" : c.file.substr(0, slash + 1);
   auto rel = [&](std::string& p, const char* key) {
-    if (!p.empty() && p[0] != '/' && !c.overridden.count(key)) p = dir + p;
+    if (p.empty() || p[0] == '/') return;
+    if (!c.overridden.count(key)) p = dir + p;
+    if (p[0] != '/') {  // relative to the working directory (not <filesystem>: its std::quoted clashes here)
+      char cwd[4096];
+      if (getcwd(cwd, sizeof cwd)) p = std::string(cwd) + "/" + p;
+    }
   };
   rel(s.mesh.file, "mesh.file");
   rel(s.start.file, "start.file");

@@ -37,6 +37,7 @@ struct SolverSpec {
   double gtol = 3e-4;            // stop when ‖∇U‖∞ ≤ gtol (ε/l)
   int max_evaluations = 200000;
   int memory = 10;                                            // L-BFGS history
+  long checkpoint_every = 10000;                              // iterations (verlet: steps) between checkpoints
   int precondition_every = 20;                                // iterations between preconditioner rebuilds
   std::string preconditioner = "vertex";                      // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
   bool constrain_delta_a = false;                             // ipopt: ΔA as a hard constraint too (bilayer couple)

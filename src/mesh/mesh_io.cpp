@@ -215,7 +215,10 @@ Surface read_ply(const std::string& path, std::istream& in) {
   std::vector<Face> faces;
   int nv = 0;
   for (std::size_t e = 0; e < elements.size(); ++e) {
-    const auto& [name, count] = elements[e];
+    // Named copies rather than a structured binding: the lambdas below capture them, which
+    // clang before 16 rejects.
+    const std::string& name = elements[e].first;
+    const long count = elements[e].second;
     for (long i = 0; i < count; ++i) {
       std::istringstream line;
       if (!binary) {

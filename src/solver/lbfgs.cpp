@@ -51,6 +51,11 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
   constexpr double c1 = 1e-4, c2 = 0.9;
   Result r;
   std::vector<double> x = x0, g, xn, gn, d;
+  long iter = 0;
+  if (const Checkpoint* c = o.resume) {  // x and the count; the curvature memory starts empty
+    x = c->x, iter = c->iteration;
+    mon.add_evaluations(c->evaluations);
+  }
   energy::Evaluation e = mon.evaluate(x, g);
   Preconditioner P(model, o.sigma, o.preconditioner == "full" ? PreconditionerKind::Full : PreconditionerKind::Vertex);
   P.rebuild(x);
@@ -59,13 +64,13 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
   // model (positive definite) can promise steps the true, buckling energy does not honour.
   const double max_step = 0.5 * mean_edge_length(model, x);
   std::deque<Pair> mem;
-  long iter = 0;
+  auto state = [&] { return Checkpoint{"lbfgs", iter, mon.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
   // Stall: U falls by less than 1e-5 (relative) over 200 iterations while ‖∇U‖∞ stays above
   // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6), where the
   // gradient stays at ~100 ε/µm. A run that converges, even slowly, has ‖∇U‖∞ below 1 by then.
   constexpr int kStallIterations = 200;
   double window_start = e.total;
-  mon.record(iter, mon.elapsed(), x, e, g, true);
+  if (!o.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
     if (iter > 0 && iter % kStallIterations == 0) {
@@ -112,7 +117,9 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
     }
     if (!accepted) {
       r.stop_reason = "line_search";
-      r.message = "no step satisfied the Wolfe conditions in 40 trials";
+      r.message =
+          "no step satisfied the Wolfe conditions in 40 trials (at a kink? see pinned_edges; "
+          "model.diad_smoothing smooths the DIAD |θ|)";
       break;
     }
     Pair p{std::vector<double>(x.size()), std::vector<double>(x.size()), 0};
@@ -129,8 +136,10 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
     e = en;
     ++iter;
     mon.record(iter, mon.elapsed(), x, e, g);
+    if (o.checkpoint && o.checkpoint_every > 0 && iter % o.checkpoint_every == 0) o.checkpoint(state());
   }
   mon.record(iter, mon.elapsed(), x, e, g, true);
+  r.final_state = state();
   r.x = x;
   r.iterations = iter;
   return r;

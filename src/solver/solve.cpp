@@ -17,26 +17,32 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   energy::Model& model = pure ? *pure : continued;
   Monitor mon(model, o, progress);
   Result r;
-  // The minimiser starts (lbfgs, and Ipopt's warm phase) deflate in stages from far starts.
+  // The minimiser starts (lbfgs, and Ipopt's warm phase) deflate in stages from far starts; a
+  // resumed run is past that. lbfgs and verlet read o.resume themselves (their state is richer).
   std::string note;
-  const int stages =
-      o.method == "lbfgs" || (o.method == "ipopt" && o.ipopt_warm_start) ? deflation_stages(continued, x0, o) : 0;
-  const std::vector<double> start = stages > 1 ? deflate(continued, x0, o, stages, progress, mon, note) : x0;
+  const int stages = !o.resume && (o.method == "lbfgs" || (o.method == "ipopt" && o.ipopt_warm_start))
+                         ? deflation_stages(continued, x0, o)
+                         : 0;
+  const std::vector<double> start = o.resume     ? o.resume->x
+                                    : stages > 1 ? deflate(continued, x0, o, stages, progress, mon, note)
+                                                 : x0;
+  if (o.resume && o.method != "lbfgs" && o.method != "verlet") mon.add_evaluations(o.resume->evaluations);
   if (o.method == "lbfgs")
     r = lbfgs(model, start, o, mon);
   else if (o.method == "nlopt")
-    r = nlopt_lbfgs(model, x0, o, mon);
+    r = nlopt_lbfgs(model, start, o, mon);
   else if (o.method == "verlet")
-    r = verlet(model, x0, o, mon);
+    r = verlet(model, start, o, mon);
   else if (o.method == "ipopt") {
-    // Optional phase 1: the penalty equilibrium by preconditioned L-BFGS. Ipopt's Hessian lacks
-    // the constraints' curvature, so from the stress-free state it needs ~40x more iterations
-    // (level 3: 188 Ipopt iterations, 18 s cold; 3 iterations, 0.5 s warm). Phase 2: Ipopt with
-    // A = A0 and V = V0 held exactly.
+    // Optional phase 1: the penalty equilibrium by preconditioned L-BFGS; from the stress-free
+    // state a cold Ipopt needs far more iterations (level 3: 188 Ipopt iterations, 18 s cold;
+    // 3 iterations, 0.5 s warm). Phase 2: Ipopt with A = A0 and V = V0 held exactly.
     std::vector<double> ipopt_start = start;
     if (o.ipopt_warm_start) {
       Monitor warm(continued, o, progress);
-      const Result w = lbfgs(continued, start, o, warm);
+      Options fresh = o;  // the resumed evaluations are counted once, in mon
+      fresh.resume = nullptr;
+      const Result w = lbfgs(continued, start, fresh, warm);
       ipopt_start = w.x;
       mon.add_evaluations(warm.evaluations());
       note += "warm start: " + std::to_string(warm.evaluations()) + " L-BFGS evaluations (" + w.stop_reason + "); ";
@@ -47,6 +53,10 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   r.message = note + r.message;
   r.method = o.method;
   mon.finish(r);
+  if (r.final_state.x.empty()) r.final_state = Checkpoint{o.method, r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous};
+  r.final_state.method = o.method;
+  r.final_state.evaluations = r.evaluations;
+  if (o.checkpoint) o.checkpoint(r.final_state);
   return r;
 }
 

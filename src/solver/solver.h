@@ -9,6 +9,21 @@
 
 namespace rbc::solver {
 
+/// The state a run continues from (`rbcshape run --resume`). Verlet's is complete, so a resumed
+/// trajectory is the uninterrupted one bit for bit; L-BFGS resumes at x with an empty curvature
+/// memory (and so ends on the same equilibrium, not on the same bits); NLopt and Ipopt restart
+/// from x.
+struct Checkpoint {
+  std::string method;
+  long iteration = 0, evaluations = 0;
+  double time = 0;                       // verlet: simulated time (τ)
+  double dt = 0;                         // verlet: current time step
+  int good_steps = 0;                    // verlet: good steps since Δt last changed
+  double t_window = 0;                   // verlet: time at the start of the stuck-at-limit window
+  std::vector<double> x, v, x_previous;  // v: verlet velocities
+};
+using CheckpointSink = std::function<void(const Checkpoint&)>;
+
 struct Options {
   std::string method = "lbfgs";  // lbfgs | nlopt | ipopt | verlet
   double gtol = 3e-4;            // ε/µm
@@ -22,6 +37,9 @@ struct Options {
   int deflation_stages = -1;     // lbfgs: volume targets stepped from the start's V to V0 (−1: auto, solve.cpp)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
   int record_every = 1;                                       // history row every N iterations (verlet: steps)
+  long checkpoint_every = 0;           // iterations (verlet: steps) between checkpoints; 0: only the final one
+  CheckpointSink checkpoint;           // receives the checkpoints (none if empty)
+  const Checkpoint* resume = nullptr;  // continue from this state instead of x0
 };
 
 /// One row of history.csv.
@@ -49,6 +67,7 @@ struct Result {
   std::vector<HistoryRow> history;
   std::string message;  // solver-specific detail
   std::string method;
+  Checkpoint final_state;    // what a resumed run would continue from
   bool constrained = false;  // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
   double constraint_violation = 0;
 };

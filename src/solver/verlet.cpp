@@ -9,7 +9,6 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   Result r;
   const std::size_t n = x0.size();
   std::vector<double> x = x0, v(n, 0.0), g, xn(n), vh(n), gn;
-  energy::Evaluation e = mon.evaluate(x, g);
   double t = 0, dt = o.dt;
   const double m = o.mass, mu = o.damping;
   long step = 0;
@@ -18,8 +17,15 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   // spent. Checked every 10 000 steps: less than 1e-3 of the nominal progress (10 000·Δt) means stop.
   constexpr long kWindow = 10000;
   double t_window = 0;
+  if (const Checkpoint* c = o.resume) {  // the whole integrator state: the trajectory continues exactly
+    x = c->x, v = c->v, t = c->time, dt = c->dt, step = c->iteration, good = c->good_steps, t_window = c->t_window;
+    r.x_previous = c->x_previous;
+    mon.add_evaluations(c->evaluations);
+  }
+  energy::Evaluation e = mon.evaluate(x, g);
+  auto state = [&] { return Checkpoint{"verlet", step, mon.evaluations(), t, dt, good, t_window, x, v, r.x_previous}; };
   std::string limited_term;
-  mon.record(step, t, x, e, g, true);
+  if (!o.resume) mon.record(step, t, x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
     if (t >= o.t_max) {
@@ -67,8 +73,10 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
       t_window = t;
     }
     mon.record(step, t, x, e, g);
+    if (o.checkpoint && o.checkpoint_every > 0 && step % o.checkpoint_every == 0) o.checkpoint(state());
   }
   mon.record(step, t, x, e, g, true);
+  r.final_state = state();
   r.x = x;
   r.iterations = step;
   if (halvings)

@@ -1,0 +1,40 @@
+#!/bin/sh
+# Nothing lost: a run interrupted by SIGINT (verlet) or stopped by its evaluation budget (lbfgs)
+# continues with `run --resume DIR` and ends where the uninterrupted run ends. Verlet's checkpoint
+# is its whole state, so the energy must agree to 1e-12 relative; L-BFGS restarts its curvature
+# memory, so it lands on the same equilibrium (1e-6 relative in energy), not on the same bits.
+set -eu
+exe="$1"; scene="$2"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+V="--solver verlet --set mesh.level=3 --set dynamics.mass=4 --set dynamics.damping=196.56 --set dynamics.dt=8e-3 --set solver.gtol=1e-2 --set solver.checkpoint_every=2000"
+"$exe" run "$scene" $V --out "$out/whole" --quiet --no-plot
+"$exe" run "$scene" $V --out "$out/cut" --quiet --no-plot &
+pid=$!
+sleep 2
+kill -INT "$pid"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" -eq 4 ] || { echo "expected exit code 4 after SIGINT, got $rc"; exit 1; }
+"$exe" run --resume "$out/cut" --quiet --no-plot
+L="--set mesh.level=3"
+"$exe" run "$scene" $L --out "$out/lbfgs_whole" --quiet --no-plot
+rc=0
+"$exe" run "$scene" $L --set solver.max_evaluations=40 --out "$out/lbfgs_cut" --quiet --no-plot || rc=$?
+[ "$rc" -eq 3 ] || { echo "expected exit code 3 (not converged) at the budget, got $rc"; exit 1; }
+"$exe" run --resume "$out/lbfgs_cut" --set solver.max_evaluations=100000 --quiet --no-plot
+/usr/bin/python3 - "$out" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+s = {k: json.load(open(os.path.join(d, k, "summary.json"))) for k in ("whole", "cut", "lbfgs_whole", "lbfgs_cut")}
+for k, v in s.items():
+    assert v["converged"], (k, v["stop_reason"])
+rel = abs(s["cut"]["energy"]["total"] / s["whole"]["energy"]["total"] - 1)
+assert rel <= 1e-12, f"verlet resumed energy differs by {rel:.2e}"
+assert s["cut"]["iterations"] == s["whole"]["iterations"], (s["cut"]["iterations"], s["whole"]["iterations"])
+rel_l = abs(s["lbfgs_cut"]["energy"]["total"] / s["lbfgs_whole"]["energy"]["total"] - 1)
+assert rel_l <= 1e-6, f"lbfgs resumed energy differs by {rel_l:.2e}"
+rows = [l for l in open(os.path.join(d, "cut", "history.csv")) if l[0].isdigit()]
+assert int(rows[-1].split(",")[0]) == s["cut"]["iterations"], "history.csv does not run to the end"
+print(f"resumed: verlet energy equal to {rel:.1e} after {s['cut']['iterations']} steps; lbfgs to {rel_l:.1e}")
+PY
