@@ -50,14 +50,14 @@ rbc_cli_test(energy_default "total +[0-9]" ${RBC} energy ${C}/discocyte.toml)
 rbc_cli_test(check_gradient_default "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3)
 rbc_cli_test(check_gradient_classic "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3 --set model.form=\"classic\")
 # A start outside a barrier limit: the pure-law energy is infinite and names the element.
-add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
+add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.element_sizes=given --set model.l0=0.1)
 set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRUE)
-rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.l0=0.1)
+rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.element_sizes=given --set model.l0=0.1)
 rbc_cli_test(run_interrupted "interrupted cleanly after" ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh ${RBC} ${C}/discocyte.toml)
 rbc_cli_test(run_resumed "resumed: verlet energy equal" ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh ${RBC} ${C}/discocyte.toml)
-rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
+rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.element_sizes=given|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
-rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
+rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")
@@ -70,3 +70,7 @@ rbc_cli_refuses(nonmanifold_mesh "nonmanifold.off.*non-manifold" "${RBC}|mesh;ch
 rbc_cli_refuses(nan_mesh "nan.off:4: non-finite vertex coordinate" "${RBC}|mesh;check|${D}/nan.off")
 rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|mesh;check|${D}/degenerate.off")
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
+
+# Short cases of the extremes matrix (tools/extremes), under their own label.
+add_test(NAME extremes.short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh ${RBC} ${C}/discocyte.toml)
+set_tests_properties(extremes.short PROPERTIES PASS_REGULAR_EXPRESSION "cases ended cleanly" LABELS "extremes")

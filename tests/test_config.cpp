@@ -105,6 +105,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
                       Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
                       Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
+                      Refusal{"[moduli]\nks = -600.0\n", ":2: key 'moduli.ks'"},
+                      Refusal{"[moduli]\nkv = -1.0\n", ":2: key 'moduli.kv'"},
                       Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
                       Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
                       Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},

@@ -7,11 +7,15 @@
 namespace rbc::app {
 
 int coefficients(const SceneArgs& a) {
-  const config::Scene s = load(a);
+  config::Scene s = load(a);
+  if (s.model.element_sizes == energy::ElementSizes::Mesh)  // the scene's mesh fixes l0, a0
+    s.model = energy::with_element_sizes(s.model, config::build_meshes(s, a.mesh).reference.mesh.num_faces());
   constexpr double kEpsJ = 4.142e-21;  // ε in J: Table II is printed in J
   nlohmann::json rows = nlohmann::json::array();
   if (!a.json) {
     std::printf("Nonlinear coefficients k̂ = K / r^n, r = 1 + 1/((-δL) δU)   (Eqs. 20, 27, 28)\n");
+    std::printf("l0 = %.6g µm, a0 = %.6g µm² (%s)\n", s.model.l0, s.model.a0,
+                s.model.element_sizes == energy::ElementSizes::Mesh ? "the mesh's own" : "as given");
     std::printf("%-11s %13s %13s %13s %10s %13s %13s %13s %13s\n", "property", "K [J]", "δL", "δU", "r", "k̂ n=1 [J]",
                 "k̂ n=2 [J]", "k̂ n=3 [J]", "k̂ model [ε]");
   }
@@ -34,11 +38,13 @@ int coefficients(const SceneArgs& a) {
     }
   }
   if (a.json) {
-    std::printf(
-        "%s\n",
-        nlohmann::json{{"n_model", s.model.n}, {"units", "J and simulation (ε = 4.142e-21 J)"}, {"coefficients", rows}}
-            .dump(2)
-            .c_str());
+    std::printf("%s\n", nlohmann::json{{"n_model", s.model.n},
+                                       {"l0", s.model.l0},
+                                       {"a0", s.model.a0},
+                                       {"units", "J and simulation (ε = 4.142e-21 J)"},
+                                       {"coefficients", rows}}
+                            .dump(2)
+                            .c_str());
   } else {
     std::printf("(k̂ model: the coefficient this scene's nonlinear terms use, n̂ = %d, ade_khat = %s)\n", s.model.n,
                 s.model.ade_khat == energy::AdeKhat::FixedAtD ? "fixed_at_D" : "per_stage");

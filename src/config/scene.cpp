@@ -234,7 +234,10 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
   };
   e.show = [=](const Scene& s) {
     const auto& a = ref(const_cast<Scene&>(s));
-    return "[" + toml_double(a[0]) + ", " + toml_double(a[1]) + ", " + toml_double(a[2]) + "]";
+    // Appended piece by piece: the chained operator+ trips GCC 12's -Wrestrict false positive.
+    std::string out = "[";
+    out.append(toml_double(a[0])).append(", ").append(toml_double(a[1])).append(", ").append(toml_double(a[2]));
+    return out.append("]");
   };
   return e;
 }
@@ -247,6 +250,7 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
 const std::vector<Entry>& schema() {
   using energy::AdeKhat;
   using energy::BendingScale;
+  using energy::ElementSizes;
   using energy::References;
   constexpr double big = 1e300;
   static const std::vector<Entry> entries = [] {
@@ -300,6 +304,11 @@ const std::vector<Entry>& schema() {
         real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed_at_D", Dim::Area,
              REF(model.ade_khat_dA0_prime), 0, big),
         real("model.D0", "leaflet separation", Dim::Length, REF(model.D0), 0, big, true),
+        choice<ElementSizes>("model.element_sizes",
+                             "l0, a0 of the coefficient formulas: the mesh's own (a0 = A0/#triangles, l0 its "
+                             "equilateral edge: [T]'s 0.251, 0.0273 at 2562 vertices, and the same membrane at "
+                             "every resolution), or model.l0 and model.a0 as given",
+                             REF(model.element_sizes), {{"mesh", ElementSizes::Mesh}, {"given", ElementSizes::Given}}),
         real("model.l0", "representative spring length (coefficient formulas, uniform references)", Dim::Length,
              REF(model.l0), 0, big, true),
         real("model.a0", "representative triangle area (coefficient formulas, uniform references)", Dim::Area,
@@ -493,7 +502,7 @@ Scene read_table(toml::table& t, Context& c) {
     if (!c.overridden.count(key)) p = dir + p;
     if (p[0] != '/') {  // relative to the working directory (not <filesystem>: its std::quoted clashes here)
       char cwd[4096];
-      if (getcwd(cwd, sizeof cwd)) p = std::string(cwd) + "/" + p;
+      if (getcwd(cwd, sizeof cwd)) p.insert(0, std::string(cwd).append("/"));
     }
   };
   rel(s.mesh.file, "mesh.file");

@@ -8,13 +8,17 @@
 namespace rbc::energy {
 
 Model::Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, const ModelParams& p, bool continued)
-    : mesh_(mesh), reference_(reference_x.begin(), reference_x.end()), params_(p), continued_(continued), geom_(mesh) {
-  const auto issues = validate(p);
+    : mesh_(mesh),
+      reference_(reference_x.begin(), reference_x.end()),
+      params_(with_element_sizes(p, mesh.num_faces())),
+      continued_(continued),
+      geom_(mesh) {
+  const auto issues = validate(params_);
   if (!issues.empty()) throw InputError(issues.front().key + ": " + issues.front().message);
   geometry::Geometry ref(mesh);
   ref.update(reference_x, geometry::kAngles | geometry::kVolume);
   for (Property prop : kAllProperties)
-    if (auto t = make_term(prop, p, ref, continued)) {
+    if (auto t = make_term(prop, params_, ref, continued)) {
       needs_ |= t->needs();
       terms_.push_back(std::move(t));
     }

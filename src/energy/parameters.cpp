@@ -51,6 +51,14 @@ double nonlinear_khat(const ModelParams& p, Property prop) {
   return coefficient(p, prop).khat(p.n);
 }
 
+ModelParams with_element_sizes(const ModelParams& p, int faces) {
+  if (p.element_sizes != ElementSizes::Mesh || faces <= 0) return p;
+  ModelParams q = p;
+  q.a0 = p.A0 / faces;
+  q.l0 = std::sqrt(4 * q.a0 / std::sqrt(3.0));
+  return q;
+}
+
 std::vector<ParamIssue> validate(const ModelParams& p) {
   std::vector<ParamIssue> out;
   auto need = [&out](bool ok, const char* key, std::string msg) {

@@ -21,6 +21,9 @@ enum class TermForm { Off, Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
 enum class BendingScale { TwoPi, Pi };          // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
 enum class AdeKhat { FixedAtD, PerStage };      // MODEL §10: ADE k̂ from the discocyte limits or the stage's
+// l0, a0 of the coefficient formulas: the mesh's own (a0 = A0/#T, l0 the equilateral edge of that
+// area; MODEL §2: that is how [T]'s 0.251, 0.0273 arise at 2562 vertices), or the given values.
+enum class ElementSizes { Mesh, Given };
 
 struct ModelParams {
   std::array<TermForm, 7> form{TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear,
@@ -38,14 +41,20 @@ struct ModelParams {
   // Geometry of the model (l, l², l³).
   double D0 = 0.002, A0 = 140, V0 = 93.48, dA0 = 0.17, dA0_prime = 0.259, m0 = 0;
   double l0 = 0.251, a0 = 0.0273;  // representative element sizes: coefficient formulas only
-  double diad_smoothing = 0;       // ϵ of MODEL §6 (rad); 0 = exact |θ|
-  double continuation = 0.98;      // fraction of each limit beyond which the continued law is quadratic
+  ElementSizes element_sizes = ElementSizes::Mesh;
+  double diad_smoothing = 0;   // ϵ of MODEL §6 (rad); 0 = exact |θ|
+  double continuation = 0.98;  // fraction of each limit beyond which the continued law is quadratic
   // Classic WLC–POW spring (MODEL §4.1).
   double wlc_x0 = 1.0 / 2.2;
   int pow_q = 1;
 
   TermForm form_of(Property p) const { return form[static_cast<int>(p)]; }
 };
+
+/// p with l0, a0 taken from a mesh of `faces` triangles when p.element_sizes is Mesh: the
+/// coefficients then describe the same membrane at every resolution (with the given 0.251,
+/// 0.0273 a level-5 mesh would carry 4× the shear modulus).
+ModelParams with_element_sizes(const ModelParams& p, int faces);
 
 /// One parameter problem, named by its config key, found before anything is computed.
 struct ParamIssue {
