@@ -24,8 +24,10 @@ WlcPowLaw::WlcPowLaw(double ks, double l0, double x0, int q, bool continued, dou
 }
 
 LawValue WlcPowLaw::raw(double d) const {
-  if (!(d > lower() && d < upper())) return {kInf, d > 0 ? kInf : -kInf, kInf};
   const double s = x0_ * (1 + d), om = 1 - s, r = 1 + d;
+  // Tested on 1 − s and 1 + δ themselves: at δ = upper() the rounded 1 − s can be 0 (found by
+  // the FP-trapping sanitized tests as a division by zero).
+  if (!(r > 0 && om > 0)) return {kInf, d > 0 ? kInf : -kInf, kInf};
   double pow_q = 1.0 / r;  // (1+δ)^(−q) by repeated products: std::pow was a third of the spring's cost
   for (int i = 1; i < q_; ++i) pow_q /= r;
   const double pow_energy = q_ == 1 ? -std::log(r) : r * pow_q / (q_ - 1);
