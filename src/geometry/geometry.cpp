@@ -85,6 +85,12 @@ double Geometry::total_area() const {
   return s;
 }
 
+double Geometry::mean_length() const {
+  double s = 0;
+  for (double l : len_) s += l;
+  return s / static_cast<double>(len_.size());
+}
+
 double Geometry::delta_a(double D0) const {
   double s = 0;
   for (int j = 0; j < mesh_.num_edges(); ++j) s += len_[j] * theta_[j];

@@ -43,6 +43,8 @@ class Geometry {
   /// Edge area a_j^s = (a_A + a_B)/3 (MODEL §3; Σ_j a_j^s = A).
   double edge_area(int j) const { return (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]) / 3.0; }
   double total_area() const;
+  /// l̄ = Σ l_j / #E (needs kLengths).
+  double mean_length() const;
   double volume() const { return volume_; }
   /// ΔA = D0 Σ l θ (DDAD) and ΔA′ = D0 Σ l |θ|_ϵ (DIAD, |θ|_ϵ = √(θ²+ϵ²) − ϵ; ϵ = 0: |θ|).
   double delta_a(double D0) const;

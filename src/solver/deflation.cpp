@@ -34,9 +34,7 @@ double distance_from_reference(const energy::Model& model, const std::vector<dou
   }
   geometry::Geometry g(model.mesh());
   g.update(r, geometry::kLengths);
-  double mean = 0;
-  for (int j = 0; j < model.mesh().num_edges(); ++j) mean += g.length(j) / model.mesh().num_edges();
-  return worst / mean;
+  return worst / g.mean_length();
 }
 
 }  // namespace

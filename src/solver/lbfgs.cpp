@@ -40,9 +40,7 @@ void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::
 double mean_edge_length(energy::Model& model, const std::vector<double>& x) {
   geometry::Geometry g(model.mesh());
   g.update(x, geometry::kLengths);
-  double s = 0;
-  for (int j = 0; j < model.mesh().num_edges(); ++j) s += g.length(j);
-  return s / model.mesh().num_edges();
+  return g.mean_length();
 }
 
 }  // namespace
