@@ -9,11 +9,12 @@ set -eu
 exe="$1"; scene="$2"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-V="--solver verlet --set mesh.level=3 --set solver.gtol=1e-2 --set solver.checkpoint_every=2000"
+# gtol 3e-5: ~12 000 steps, several seconds, so the SIGINT after 1 s lands mid-run.
+V="--solver verlet --set mesh.level=3 --set solver.gtol=3e-5 --set solver.checkpoint_every=2000"
 "$exe" run "$scene" $V --out "$out/whole" --quiet --no-plot
 "$exe" run "$scene" $V --out "$out/cut" --quiet --no-plot &
 pid=$!
-sleep 2
+sleep 1
 kill -INT "$pid"
 rc=0
 wait "$pid" || rc=$?
