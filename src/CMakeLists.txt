@@ -7,6 +7,7 @@ add_library(rbc_core STATIC
   geometry/geometry.cpp
   geometry/measures.cpp
   geometry/hessians.cpp
+  geometry/shape_class.cpp
   energy/barrier_integral.cpp
   energy/law.cpp
   energy/parameters.cpp
@@ -26,12 +27,13 @@ add_library(rbc_cgal STATIC mesh/cgal_tools.cpp)
 target_link_libraries(rbc_cgal PUBLIC rbc_core PRIVATE CGAL::CGAL rbc_warnings)
 
 # Scenes: TOML configs and the meshes they name.
-add_library(rbc_config STATIC config/scene.cpp config/scene_mesh.cpp)
+add_library(rbc_config STATIC config/scene.cpp config/scene_mesh.cpp config/study.cpp)
 target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::tomlplusplus rbc_warnings)
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
 add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp
-            app/run.cpp app/run_output.cpp app/checkpoint_file.cpp)
+            app/run.cpp app/run_output.cpp app/checkpoint_file.cpp app/sweep.cpp app/sweep_results.cpp
+            app/classify.cpp)
 target_compile_definitions(rbc_app PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
 add_executable(rbcshape cli/main.cpp)
@@ -41,6 +43,6 @@ target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/deflation.cpp solver/lbfgs.cpp solver/verlet.cpp
+add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/verlet.cpp
             solver/nlopt_lbfgs.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)

@@ -16,6 +16,7 @@ add_executable(rbc_tests
   test_solvers.cpp
   test_hessians.cpp
   test_parallel.cpp
+  test_shape_class.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
@@ -74,3 +75,8 @@ rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discoc
 # Short cases of the extremes matrix (tools/extremes), under their own label.
 add_test(NAME extremes.short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh ${RBC} ${C}/discocyte.toml)
 set_tests_properties(extremes.short PROPERTIES PASS_REGULAR_EXPRESSION "cases ended cleanly" LABELS "extremes")
+
+# Sweeps: resumable after a kill, one complete row per case; a bad case is refused before any runs.
+rbc_cli_test(sweep_resumed "sweep resumed: 4 complete rows" ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.sh ${RBC} ${C}/discocyte.toml)
+rbc_cli_refuses(sweep_bad_case "bad_study.toml:7: case '000_kss=600.0_dA0=0.1': .*key 'moduli.kss': unknown key" "${RBC}|sweep|${D}/bad_study.toml")
+rbc_cli_refuses(sweep_start_order "bad_study_order.toml:3: key 'start_from': case 'E1' starts from 'D', which is not a case listed before it" "${RBC}|sweep|${D}/bad_study_order.toml")

@@ -46,6 +46,17 @@ TEST(Coefficients, FixedAtDKeepsTheDiscocyteCoefficientWhenTargetsMove) {
   EXPECT_NE(nonlinear_khat(p, Property::Ddad), kd);
 }
 
+TEST(Coefficients, HybridMovesOnlyTheDdadCoefficientWithTheStage) {
+  ModelParams fixed;
+  fixed.dA0 = 0.5, fixed.dA0_prime = 1.26;
+  ModelParams per_stage = fixed, hybrid = fixed;
+  per_stage.ade_khat = AdeKhat::PerStage;
+  hybrid.ade_khat = AdeKhat::Hybrid;
+  EXPECT_DOUBLE_EQ(nonlinear_khat(hybrid, Property::Ddad), nonlinear_khat(per_stage, Property::Ddad));
+  EXPECT_DOUBLE_EQ(nonlinear_khat(hybrid, Property::Diad), nonlinear_khat(fixed, Property::Diad));
+  EXPECT_NE(nonlinear_khat(hybrid, Property::Ddad), nonlinear_khat(fixed, Property::Ddad));
+}
+
 TEST(Coefficients, Table2ConfigIsReadInSIUnits) {
   const auto s = rbc::config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/table2.toml");
   EXPECT_NEAR(s.model.ks, 2.5e-6 / 4.142e-9, 1e-9);  // 603.57 ε/µm² (MODEL §1: "6.0e2")

@@ -30,7 +30,7 @@ Solved solve(const std::vector<std::string>& overrides, const std::string& metho
   o.gtol = s.solver.gtol;
   o.preconditioner = s.solver.preconditioner;
   o.max_evaluations = s.solver.max_evaluations;
-  o.deflation_stages = s.solver.deflation_stages;
+  o.target_stages = s.solver.target_stages;
   o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping;
   Solved out{solver::solve(model, m.start, o, nullptr), {}};
   geometry::Geometry g(m.reference.mesh);
@@ -120,7 +120,7 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
 }
 
 TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
-  // A start far from the stress-free reference deflates in stages (solver/deflation.h); without
+  // A start far from the stress-free reference approaches its targets in stages (solver/target_staging.h); without
   // them the exact sphere buckles along the wrong axis and stalls in a sheared disc.
   const Solved a = solve(kSmallDiscocyte, "lbfgs");
   const Solved s = solve({"mesh.level=3", "start.shape=sphere"}, "lbfgs");
@@ -131,7 +131,7 @@ TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   EXPECT_GT(s.m.dimple_top, 0.3);
   EXPECT_GT(s.m.dimple_bottom, 0.3);
   EXPECT_LT(s.m.mirror_asymmetry, 0.02);
-  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.deflation_stages=0"}, "lbfgs");
+  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0"}, "lbfgs");
   EXPECT_FALSE(off.r.converged);  // the trap the stages avoid; if this ever converges, revisit the rule
 }
 

@@ -36,6 +36,17 @@ struct CompareArgs {
 };
 int compare(const CompareArgs& a);
 
+struct SweepArgs {
+  std::string study;  // STUDY.toml
+  std::string out;    // --out DIR (default: the study's out, else out/<name>)
+  int jobs = 0;       // -j N (0: the study's jobs)
+  bool quiet = false;
+};
+int sweep(const SweepArgs& a);
+
+/// Shape class of a mesh file (stomatocyte / discocyte / echinocyte and subclass, with criteria).
+int classify(const std::string& mesh_file, bool json);
+
 struct MeshArgs {
   std::string action;  // generate | remesh | check | convert
   std::string input, output;

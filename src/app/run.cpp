@@ -29,7 +29,7 @@ solver::Options options_for(const config::Scene& s, const std::string& method) {
   o.preconditioner = s.solver.preconditioner;
   o.constrain_delta_a = s.solver.constrain_delta_a;
   o.ipopt_warm_start = s.solver.ipopt_warm_start;
-  o.deflation_stages = s.solver.deflation_stages;
+  o.target_stages = s.solver.target_stages;
   o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping, o.t_max = s.solver.t_max;
   o.record_every = o.method == "verlet" ? 100 : 1;
   o.checkpoint_every = s.solver.checkpoint_every;

@@ -15,17 +15,21 @@ namespace rbc::app {
 namespace fs = std::filesystem;
 
 std::string run_folder(const config::Scene& s, const std::string& out_option) {
+  return output_folder(s.name, s.output_dir, out_option);
+}
+
+std::string output_folder(const std::string& name, const std::string& configured, const std::string& out_option) {
   if (!out_option.empty()) return out_option;
-  if (!s.output_dir.empty()) return s.output_dir;
+  if (!configured.empty()) return configured;
   const fs::path cwd = fs::weakly_canonical(fs::current_path());
   const fs::path src = fs::weakly_canonical(RBC_SOURCE_DIR);
   const auto rel = cwd.lexically_relative(src);
   const bool inside = !rel.empty() && *rel.begin() != "..";
   if (inside) {
     const char* tmp = std::getenv("TMPDIR");
-    return (fs::path(tmp ? tmp : "/tmp") / "rbcshape" / s.name).string();
+    return (fs::path(tmp ? tmp : "/tmp") / "rbcshape" / name).string();
   }
-  return (fs::path("out") / s.name).string();
+  return (fs::path("out") / name).string();
 }
 
 namespace {
@@ -52,6 +56,22 @@ std::string history_csv(const energy::Model& model, const solver::Result& r, con
 }
 
 }  // namespace
+
+nlohmann::json shape_json(const geometry::ShapeClass& c) {
+  return {{"class", c.family},
+          {"subclass", c.subclass},
+          {"spicules", c.spicules},
+          {"concave_regions", c.concave_regions},
+          {"opposite_dimples", c.opposite_dimples},
+          {"cup_depth", c.cup_depth},
+          {"cup_opening", c.cup_opening},
+          {"crenation", c.crenation},
+          {"asphericity", c.asphericity},
+          {"reduced_volume", c.reduced_volume},
+          {"h_max", c.h_max},
+          {"h_min", c.h_min},
+          {"roughness", c.roughness}};
+}
 
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r) {
   geometry::Geometry g(model.mesh());
@@ -82,6 +102,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
             {"relative_change_local", r.e_local}}},
           {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
           {"pinned_edges", pinned},
+          {"shape", shape_json(geometry::classify_shape(model.mesh(), r.x))},
           {"energy", energy},
           {"measures",
            {{"area", m.area},

@@ -6,6 +6,7 @@
 
 #include "config/scene.h"
 #include "energy/model.h"
+#include "geometry/shape_class.h"
 #include "solver/solver.h"
 
 namespace rbc::app {
@@ -13,9 +14,14 @@ namespace rbc::app {
 /// Where a run writes: --out, else output.dir, else out/<name> under the current directory,
 /// unless that is inside rbcshape's source tree (then ${TMPDIR:-/tmp}/rbcshape/<name>).
 std::string run_folder(const config::Scene& s, const std::string& out_option);
+/// The same rule for any named output (a sweep's folder): option, else configured, else out/<name>.
+std::string output_folder(const std::string& name, const std::string& configured, const std::string& out_option);
 
 /// Summary of a finished (or stopped) run; the keys are the stable contract documented in README.
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
+
+/// The shape class and its criteria, as summary.json's "shape" object.
+nlohmann::json shape_json(const geometry::ShapeClass& c);
 
 /// Writes every output file of the run into `dir` (created if needed). Returns the summary.
 /// earlier_history: rows of a run this one resumed, kept ahead of its own in history.csv.

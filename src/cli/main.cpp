@@ -75,6 +75,23 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))
       ->capture_default_str();
 
+  SweepArgs sa;
+  auto* c_sweep = app.add_subcommand(
+      "sweep", "run every case of a study (grid or list of scenes) as separate processes; resumable; results.csv");
+  c_sweep->add_option("study", sa.study, "study file (TOML)")->required()->check(CLI::ExistingFile);
+  c_sweep->add_option("-j,--jobs", sa.jobs, "cases at a time (default: the study's jobs, else 1)")
+      ->check(CLI::Range(1, 256));
+  c_sweep->add_option("--out", sa.out, "sweep folder (default: the study's out, else out/<name>)");
+  c_sweep->add_flag("--quiet", sa.quiet, "no progress lines");
+
+  std::string classify_file;
+  bool classify_json = false;
+  auto* c_class = app.add_subcommand("classify", "shape class of a mesh: stomatocyte S I-IV, discocyte, echinocyte E I-IV");
+  c_class->add_option("mesh", classify_file, "mesh file (.off/.ply/.obj), e.g. a run folder's final.ply")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c_class->add_flag("--json", classify_json, "machine-readable output");
+
   MeshArgs ma;
   auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
   c_mesh->require_subcommand(1);
@@ -113,6 +130,8 @@ int main(int argc, char** argv) {
     if (c_cfg->parsed()) return config(cfg, defaults);
     if (c_run->parsed()) return run(ra);
     if (c_cmp->parsed()) return compare(ca);
+    if (c_sweep->parsed()) return sweep(sa);
+    if (c_class->parsed()) return classify(classify_file, classify_json);
     for (auto* sub : {m_gen, m_rem, m_chk, m_cnv})
       if (sub->parsed()) ma.action = sub->get_name();
     return mesh(ma);

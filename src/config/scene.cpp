@@ -296,12 +296,13 @@ const std::vector<Entry>& schema() {
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
         choice<AdeKhat>("model.ade_khat",
-                        "ADE coefficients k̂ (MODEL §10): from the discocyte limits (ade_khat_dA0*), or Eq. 28 with "
-                        "this scene's limits",
-                        REF(model.ade_khat), {{"fixed_at_D", AdeKhat::FixedAtD}, {"per_stage", AdeKhat::PerStage}}),
+                        "ADE coefficients k̂ (MODEL §10): from the discocyte limits (ade_khat_dA0*), Eq. 28 with "
+                        "this scene's limits, or hybrid (DDAD per stage, DIAD from the discocyte)",
+                        REF(model.ade_khat),
+                        {{"fixed_at_D", AdeKhat::FixedAtD}, {"per_stage", AdeKhat::PerStage}, {"hybrid", AdeKhat::Hybrid}}),
         real("model.ade_khat_dA0", "ΔA0 whose limits fix the DDAD k̂ under fixed_at_D", Dim::Area,
              REF(model.ade_khat_dA0), 0, big),
-        real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed_at_D", Dim::Area,
+        real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed_at_D and hybrid", Dim::Area,
              REF(model.ade_khat_dA0_prime), 0, big),
         real("model.D0", "leaflet separation", Dim::Length, REF(model.D0), 0, big, true),
         choice<ElementSizes>("model.element_sizes",
@@ -366,10 +367,11 @@ const std::vector<Entry>& schema() {
         boolean("solver.ipopt_warm_start",
                 "ipopt: first find the penalty equilibrium by lbfgs, then hold A and V exactly (much faster)",
                 REF(solver.ipopt_warm_start)),
-        integer("solver.deflation_stages",
-                "lbfgs: reach V0 through this many volume targets (-1: auto, staged only for starts far "
-                "from the stress-free reference; 0: never)",
-                REF(solver.deflation_stages), -1, 100),
+        integer("solver.target_stages",
+                "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged "
+                "only for starts far from the stress-free reference, <= 15 % in V and 25 % in dA0, dA0_prime "
+                "per stage; 0: never)",
+                REF(solver.target_stages), -1, 100),
         real("dynamics.dt", "verlet time step", Dim::Time, REF(solver.dt), 0, big, true),
         real("dynamics.mass", "verlet particle mass", Dim::Mass, REF(solver.mass), 0, big, true),
         real("dynamics.damping", "verlet drag coefficient μ (MODEL §7)", Dim::Damping, REF(solver.damping), 0, big),

@@ -42,7 +42,7 @@ struct SolverSpec {
   std::string preconditioner = "vertex";                      // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
   bool constrain_delta_a = false;                             // ipopt: ΔA as a hard constraint too (bilayer couple)
   bool ipopt_warm_start = true;                               // ipopt: start from the L-BFGS penalty equilibrium
-  int deflation_stages = -1;                                  // lbfgs: staged volume targets (−1 auto, 0 off)
+  int target_stages = -1;                                     // lbfgs: staged V0, ΔA0, ΔA0′ (−1 auto, 0 off)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 };
 

@@ -20,7 +20,9 @@ std::string_view property_key(Property p);
 enum class TermForm { Off, Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
 enum class BendingScale { TwoPi, Pi };          // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
-enum class AdeKhat { FixedAtD, PerStage };      // MODEL §10: ADE k̂ from the discocyte limits or the stage's
+// MODEL §10 / SDE_PROBE: ADE k̂ from the discocyte limits, from the stage's own (Eq. 28), or the
+// hybrid: DDAD from the stage's, DIAD from the discocyte's.
+enum class AdeKhat { FixedAtD, PerStage, Hybrid };
 // l0, a0 of the coefficient formulas: the mesh's own (a0 = A0/#T, l0 the equilateral edge of that
 // area; MODEL §2: that is how [T]'s 0.251, 0.0273 arise at 2562 vertices), or the given values.
 enum class ElementSizes { Mesh, Given };
@@ -76,7 +78,8 @@ struct Coefficient {
 /// follows `ade_khat` (see nonlinear_khat).
 Coefficient coefficient(const ModelParams& p, Property prop);
 /// k̂ used by the nonlinear term: K/r^n with this scene's limits, except for the ADE terms under
-/// AdeKhat::FixedAtD, where r comes from the limits of (ade_khat_dA0, ade_khat_dA0_prime).
+/// AdeKhat::FixedAtD (both) or Hybrid (DIAD only), where r comes from the limits of
+/// (ade_khat_dA0, ade_khat_dA0_prime).
 double nonlinear_khat(const ModelParams& p, Property prop);
 
 /// Curvature scale m_c of the nonlinear bending variable δm = (m − m0)/m_c (MODEL §4.2).

@@ -37,6 +37,15 @@ void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::
   for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
 }
 
+// Whether the model's current geometry (the last point evaluated) has an element past a barrier
+// limit. The continued laws stay finite there, so that a line search can bracket, but a step
+// that leaves the model's domain is too long: every accepted iterate stays inside every limit.
+bool past_limit(const energy::Model& model) {
+  for (const auto& t : model.terms())
+    if (t->limit_usage(model.geometry()).fraction >= 1) return true;
+  return false;
+}
+
 double mean_edge_length(energy::Model& model, const std::vector<double>& x) {
   geometry::Geometry g(model.mesh());
   g.update(x, geometry::kLengths);
@@ -105,7 +114,7 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
       const bool round_off = std::abs(en.total - e.total) <= 1e-12 * std::abs(e.total);
       if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd)
         accepted = true;
-      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd)
+      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd || past_limit(model))
         hi = a;
       else if (gnd < c2 * gd)
         lo = a;

@@ -1,7 +1,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "solver/deflation.h"
+#include "solver/target_staging.h"
 #include "solver/ipopt_solver.h"
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
@@ -17,14 +17,14 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   energy::Model& model = pure ? *pure : continued;
   Monitor mon(model, o, progress);
   Result r;
-  // The minimiser starts (lbfgs, and Ipopt's warm phase) deflate in stages from far starts; a
+  // The minimiser starts (lbfgs, and Ipopt's warm phase) approach their targets in stages from far starts; a
   // resumed run is past that. lbfgs and verlet read o.resume themselves (their state is richer).
   std::string note;
   const int stages = !o.resume && (o.method == "lbfgs" || (o.method == "ipopt" && o.ipopt_warm_start))
-                         ? deflation_stages(continued, x0, o)
+                         ? target_stages(continued, x0, o)
                          : 0;
   const std::vector<double> start = o.resume     ? o.resume->x
-                                    : stages > 1 ? deflate(continued, x0, o, stages, progress, mon, note)
+                                    : stages > 1 ? approach_targets(continued, x0, o, stages, progress, mon, note)
                                                  : x0;
   if (o.resume && o.method != "lbfgs" && o.method != "verlet") mon.add_evaluations(o.resume->evaluations);
   if (o.method == "lbfgs")

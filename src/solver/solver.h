@@ -34,7 +34,7 @@ struct Options {
   std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
   bool constrain_delta_a = false;
   bool ipopt_warm_start = true;  // ipopt: start from the L-BFGS penalty equilibrium
-  int deflation_stages = -1;     // lbfgs: volume targets stepped from the start's V to V0 (−1: auto, solve.cpp)
+  int target_stages = -1;        // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1: auto, solve.cpp)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
   int record_every = 1;                                       // history row every N iterations (verlet: steps)
   long checkpoint_every = 0;           // iterations (verlet: steps) between checkpoints; 0: only the final one

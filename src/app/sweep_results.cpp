@@ -1,0 +1,117 @@
+#include "app/sweep_results.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/run_output.h"
+#include "geometry/shape_class.h"
+#include "mesh/mesh_io.h"
+#include "util/atomic_file.h"
+#include "util/version.h"
+
+namespace rbc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kMeasures[] = {"area",         "volume",     "reduced_volume", "delta_a",     "delta_a_prime",
+                           "diameter",     "h_min",      "h_max",          "asphericity", "asphericity_inertia",
+                           "mean_length",  "mean_area",  "mean_curvature", "dimple_top",  "dimple_bottom",
+                           "mirror_asymmetry"};
+const char* kTerms[] = {"spring", "bending", "local_area", "total_area", "volume", "ddad", "diad"};
+
+std::string csv_field(std::string s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number(const nlohmann::json& j) {
+  if (j.is_null()) return "NA";
+  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_string()) return csv_field(j.get<std::string>());
+  std::ostringstream os;
+  os.precision(10);
+  os << j.get<double>();
+  return os.str();
+}
+
+std::string value_of(const config::StudyCase& c, const std::string& key) {
+  std::string v = "NA";
+  for (const auto& [k, val] : c.set)
+    if (k == key) v = val;  // the last one wins, as with --set
+  if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'')) v = v.substr(1, v.size() - 2);
+  return csv_field(v);
+}
+
+}  // namespace
+
+void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,
+                   const std::vector<CaseOutcome>& outcomes) {
+  std::ostringstream out;
+  out << "# rbcshape " << kVersion << " (" << kGitDescribe << ") sweep of " << study.source << "\n";
+  out << "# units: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, time s;"
+         " each case's resolved config is cases/<case>/config.toml\n";
+  out << "case,start_from";
+  for (const auto& k : study.inputs) out << ',' << k;
+  out << ",status,stop_reason,exit_code,converged,iterations,evaluations,wall_time_s,gradient_inf_norm,"
+         "worst_limit_fraction,worst_limit_term,pinned_edges";
+  for (const char* m : kMeasures) out << ',' << m;
+  out << ",energy_total";
+  for (const char* t : kTerms) out << ",energy_" << t;
+  out << ",class,subclass,spicules,concave_regions,cup_depth,cup_opening,crenation,h_max_dimensionless,"
+         "h_min_dimensionless,roughness,note\n";
+
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const config::StudyCase& c = study.cases[i];
+    const CaseOutcome& o = outcomes[i];
+    const fs::path dir = fs::path(cases_dir) / c.name;
+    nlohmann::json s;
+    if (std::ifstream in(dir / "summary.json"); in) {
+      try {
+        s = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception&) {
+        s = nullptr;
+      }
+    }
+    auto at = [&](const std::string& a, const std::string& b = "") -> nlohmann::json {
+      if (!s.is_object() || !s.contains(a)) return nullptr;
+      if (b.empty()) return s[a];
+      return s[a].is_object() && s[a].contains(b) ? s[a][b] : nlohmann::json(nullptr);
+    };
+    std::string status = o.state;
+    if (s.is_object() && o.state != "failed" && o.state != "skipped")
+      status = at("stop_reason") == "interrupted" ? "interrupted" : at("converged") == true ? "converged" : "not_converged";
+    out << csv_field(c.name) << ',' << csv_field(c.start_from);
+    for (const auto& k : study.inputs) out << ',' << value_of(c, k);
+    out << ',' << status << ',' << number(at("stop_reason")) << ',' << o.exit_code << ',' << number(at("converged"))
+        << ',' << number(at("iterations")) << ',' << number(at("evaluations")) << ',' << number(at("wall_time_s"))
+        << ',' << number(at("residuals", "gradient_inf_norm")) << ',' << number(at("worst_limit", "fraction")) << ','
+        << number(at("worst_limit", "term")) << ',' << number(at("pinned_edges"));
+    for (const char* m : kMeasures) out << ',' << number(at("measures", m));
+    out << ',' << number(at("energy", "total"));
+    for (const char* t : kTerms) out << ',' << number(at("energy", t));
+    // The class is computed here from final.ply, so a rerun of a finished sweep re-classifies.
+    std::string shape = ",NA,NA,NA,NA,NA,NA,NA,NA,NA,NA";
+    if (s.is_object() && fs::exists(dir / "final.ply")) {
+      try {
+        const mesh::Surface f = mesh::read_mesh((dir / "final.ply").string());
+        const geometry::ShapeClass k = geometry::classify_shape(f.mesh, f.x);
+        std::ostringstream row;
+        row.precision(6);
+        row << ',' << k.family << ',' << csv_field(k.subclass) << ',' << k.spicules << ',' << k.concave_regions << ','
+            << k.cup_depth << ',' << k.cup_opening << ',' << k.crenation << ',' << k.h_max << ',' << k.h_min << ',' << k.roughness;
+        shape = row.str();
+      } catch (const std::exception&) {
+        shape = ",NA,NA,NA,NA,NA,NA,NA,NA,NA,NA";
+      }
+    }
+    out << shape << ',' << csv_field(o.note) << '\n';
+  }
+  write_file_atomic(path, out.str());
+}
+
+}  // namespace rbc::app

@@ -1,0 +1,196 @@
+#include "geometry/shape_class.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "geometry/geometry.h"
+#include "geometry/measures.h"
+
+namespace rbc::geometry {
+namespace {
+
+using Eigen::Vector3d;
+
+struct Region {
+  std::vector<int> vertices;
+  double area = 0;
+  Vector3d normal = Vector3d::Zero();  // area-weighted sum of vertex normals
+  double peak = 0;                     // most extreme h
+};
+
+// Connected components (through mesh edges) of the vertices where `in` holds.
+std::vector<Region> regions(const mesh::TriMesh& m, const std::vector<char>& in) {
+  const int nv = m.num_vertices();
+  std::vector<std::vector<int>> adj(nv);
+  for (const mesh::Edge& e : m.edges()) adj[e.v1].push_back(e.v2), adj[e.v2].push_back(e.v1);
+  std::vector<int> label(nv, -1);
+  std::vector<Region> out;
+  for (int s = 0; s < nv; ++s) {
+    if (!in[s] || label[s] >= 0) continue;
+    Region r;
+    std::vector<int> stack{s};
+    label[s] = static_cast<int>(out.size());
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      r.vertices.push_back(v);
+      for (int w : adj[v])
+        if (in[w] && label[w] < 0) label[w] = label[s], stack.push_back(w);
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
+  Geometry g(m);
+  g.update(x, kAngles | kVolume);
+  const int nv = m.num_vertices();
+  const double A = g.total_area(), R = std::sqrt(A / (4 * M_PI));
+  ShapeClass c;
+  c.asphericity = asphericity(x);
+  c.reduced_volume = reduced_volume(A, g.volume());
+
+  // Vertex areas, normals and mean curvature H_v = Σ_e l_e θ_e / (4 A_v) (∫H dA = ½ Σ l θ).
+  std::vector<double> av(nv, 0.0), h(nv, 0.0);
+  std::vector<Vector3d> normal(nv, Vector3d::Zero());
+  auto p = [&](int v) { return Vector3d(x[3 * v], x[3 * v + 1], x[3 * v + 2]); };
+  for (int t = 0; t < m.num_faces(); ++t) {
+    const auto& f = m.faces()[t];
+    const Vector3d n = (p(f[1]) - p(f[0])).cross(p(f[2]) - p(f[0]));  // 2·area·unit normal
+    for (int v : f) av[v] += g.area(t) / 3, normal[v] += n;
+  }
+  for (int j = 0; j < m.num_edges(); ++j) {
+    const double w = g.length(j) * g.angle(j) / 4;
+    h[m.edges()[j].v1] += w, h[m.edges()[j].v2] += w;
+  }
+  for (int v = 0; v < nv; ++v) h[v] *= R / av[v], normal[v].normalize();
+  c.h_max = *std::max_element(h.begin(), h.end());
+  c.h_min = *std::min_element(h.begin(), h.end());
+  // Regions are found on h averaged over 1-rings (twice): a spicule or dimple spans several
+  // edges and survives; vertex-scale crumpling, which the DIAD term can reward, averages out and
+  // shows as roughness instead.
+  std::vector<double> raw = h;
+  for (int pass = 0; pass < kSmoothing; ++pass) {
+    std::vector<double> sum(nv), weight(nv);
+    for (int v = 0; v < nv; ++v) sum[v] = av[v] * h[v], weight[v] = av[v];
+    for (const mesh::Edge& e : m.edges()) {
+      sum[e.v1] += av[e.v2] * h[e.v2], weight[e.v1] += av[e.v2];
+      sum[e.v2] += av[e.v1] * h[e.v1], weight[e.v2] += av[e.v1];
+    }
+    for (int v = 0; v < nv; ++v) h[v] = sum[v] / weight[v];
+  }
+  // The median, so that the few vertices of sharp spicule tips do not count as roughness.
+  std::vector<double> deviation(nv);
+  for (int v = 0; v < nv; ++v) deviation[v] = std::abs(raw[v] - h[v]);
+  std::nth_element(deviation.begin(), deviation.begin() + nv / 2, deviation.end());
+  c.roughness = deviation[nv / 2];
+  auto fill = [&](Region& r, bool highest) {
+    for (int v : r.vertices) {
+      r.area += av[v];
+      r.normal += av[v] * normal[v];
+      r.peak = highest ? std::max(r.peak, h[v]) : std::min(r.peak, h[v]);
+    }
+  };
+
+  // Spicules: separated, small regions of high positive curvature with a sharp tip.
+  std::vector<char> high(nv);
+  for (int v = 0; v < nv; ++v) high[v] = h[v] > kSpiculeRegion;
+  for (Region& r : regions(m, high)) {
+    fill(r, true);
+    // Compact too: a sharp rim is a ring of high curvature, not a spicule.
+    Vector3d mid = Vector3d::Zero();
+    for (int v : r.vertices) mid += av[v] * p(v);
+    mid /= r.area;
+    double extent = 0;
+    for (int v : r.vertices) extent = std::max(extent, (p(v) - mid).norm());
+    c.spicules += r.peak > kSpiculePeak && r.area <= kSpiculeMaxArea * A && extent <= kSpiculeMaxExtent * R;
+  }
+
+  // Concave regions (dimples, cup interiors, invaginations), largest first.
+  std::vector<char> low(nv);
+  for (int v = 0; v < nv; ++v) low[v] = h[v] < kConcave;
+  std::vector<Region> concave;
+  for (Region& r : regions(m, low)) {
+    fill(r, false);
+    if (r.area >= kConcaveArea * A) concave.push_back(std::move(r));
+  }
+  std::sort(concave.begin(), concave.end(), [](const Region& a, const Region& b) { return a.area > b.area; });
+  c.concave_regions = static_cast<int>(concave.size());
+  c.opposite_dimples = concave.size() >= 2 && concave[0].normal.normalized().dot(concave[1].normal.normalized()) < -0.3;
+
+  Vector3d centre = Vector3d::Zero();
+  for (int v = 0; v < nv; ++v) centre += av[v] * p(v);
+  centre /= A;
+
+  // Outline crenation, in the plane normal to the shortest principal axis.
+  {
+    Eigen::Matrix3d gyr = Eigen::Matrix3d::Zero();
+    for (int v = 0; v < nv; ++v) gyr += (p(v) - centre) * (p(v) - centre).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(gyr);
+    const Vector3d e1 = es.eigenvectors().col(2), e2 = es.eigenvectors().col(1);
+    constexpr int kSectors = 24;
+    std::vector<double> outline(kSectors, 0.0);
+    for (int v = 0; v < nv; ++v) {
+      const Vector3d d = p(v) - centre;
+      const double a = std::atan2(d.dot(e2), d.dot(e1));
+      const int s = std::min(kSectors - 1, static_cast<int>((a + M_PI) / (2 * M_PI) * kSectors));
+      outline[s] = std::max(outline[s], std::hypot(d.dot(e1), d.dot(e2)));
+    }
+    const auto [lo, hi] = std::minmax_element(outline.begin(), outline.end());
+    const double mean = std::accumulate(outline.begin(), outline.end(), 0.0) / kSectors;
+    c.crenation = mean > 0 ? (*hi - *lo) / mean : 0;
+  }
+
+  // The cup: its axis is the mean normal of the largest concave region (out of the mouth).
+  if (!concave.empty() && !c.opposite_dimples) {
+    const Vector3d axis = concave[0].normal.normalized();
+    double s_min = INFINITY, s_max = -INFINITY, s_deep = INFINITY, rho_all = 0, rho_cup = 0;
+    for (int v = 0; v < nv; ++v) {
+      const Vector3d d = p(v) - centre;
+      const double s = d.dot(axis);
+      s_min = std::min(s_min, s), s_max = std::max(s_max, s);
+      rho_all = std::max(rho_all, (d - s * axis).norm());
+    }
+    for (int v : concave[0].vertices) {
+      const Vector3d d = p(v) - centre;
+      s_deep = std::min(s_deep, d.dot(axis));
+      rho_cup = std::max(rho_cup, (d - d.dot(axis) * axis).norm());
+    }
+    c.cup_depth = (s_max - s_deep) / (s_max - s_min);
+    c.cup_opening = rho_cup / rho_all;
+  }
+
+  // The verdict, in order of precedence: spicules, two dimples, one cup, none.
+  const bool flat = c.asphericity >= 0.05;
+  if (c.roughness > kRough) {
+    c.family = "other", c.subclass = "crumpled";  // mesh-scale, not a cell shape: refine or smooth
+  } else if (c.spicules >= 6 || (c.spicules >= 3 && c.asphericity < 0.10)) {
+    c.family = "echinocyte";
+    c.subclass = c.asphericity < 0.04 ? "E IV" : c.asphericity < 0.10 ? "E III" : "E II";
+  } else if (flat && (c.spicules >= 1 || c.crenation >= kCrenated)) {
+    c.family = "echinocyte", c.subclass = "E I";  // a disc whose outline is crenated
+  } else if (c.opposite_dimples) {
+    if (flat)
+      c.family = "discocyte", c.subclass = "D";
+    else
+      c.family = "other", c.subclass = "double invagination";
+  } else if (!concave.empty()) {
+    c.family = "stomatocyte";
+    c.subclass = c.cup_depth < 0.35 ? "S I" : c.cup_depth < 0.6 ? "S II" : c.cup_opening >= 0.4 ? "S III" : "S IV";
+  } else if (c.asphericity < 0.02) {
+    c.family = "spherocyte", c.subclass = "sphere";
+  } else {
+    c.family = "other", c.subclass = "convex";
+  }
+  return c;
+}
+
+std::string describe(const ShapeClass& c) { return c.family + " (" + c.subclass + ")"; }
+
+}  // namespace rbc::geometry

@@ -1,0 +1,107 @@
+#include "solver/target_staging.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/lbfgs.h"
+
+namespace rbc::solver {
+namespace {
+
+constexpr double kVolumeStep = 1.15;    // largest volume change per stage
+constexpr double kAdeStep = 1.25;       // largest ΔA0 or ΔA0′ change per stage
+constexpr double kStageGradient = 0.1;  // ε/µm: intermediate stages only steer the path
+constexpr double kNearReference = 0.5;  // in mean reference edges
+
+// The start's own values of the staged measures.
+struct Measures {
+  double volume, delta_a, delta_a_prime;
+};
+
+Measures measures(const energy::Model& model, const std::vector<double>& x) {
+  geometry::Geometry g(model.mesh());
+  g.update(x, geometry::kAngles | geometry::kVolume);
+  const auto& p = model.params();
+  return {g.volume(), g.delta_a(p.D0), g.delta_a_prime(p.D0, p.diad_smoothing)};
+}
+
+// Largest vertex distance between x and the reference after matching centroids, in mean
+// reference edge lengths.
+double distance_from_reference(const energy::Model& model, const std::vector<double>& x) {
+  const std::vector<double>& r = model.reference();
+  const int n = model.mesh().num_vertices();
+  double shift[3] = {0, 0, 0};
+  for (int v = 0; v < n; ++v)
+    for (int k = 0; k < 3; ++k) shift[k] += (x[3 * v + k] - r[3 * v + k]) / n;
+  double worst = 0;
+  for (int v = 0; v < n; ++v) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += std::pow(x[3 * v + k] - r[3 * v + k] - shift[k], 2);
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  geometry::Geometry g(model.mesh());
+  g.update(r, geometry::kLengths);
+  return worst / g.mean_length();
+}
+
+// Stages needed to go from a to b in steps of at most `step` (a ratio): geometric when both are
+// positive, else linear in steps of (step − 1)·max(|a|, |b|) (a classic ADE target may be ≤ 0).
+int stages_between(double a, double b, double step) {
+  if (a > 0 && b > 0) return static_cast<int>(std::ceil(std::abs(std::log(b / a)) / std::log(step) - 1e-9));
+  const double scale = std::max(std::abs(a), std::abs(b));
+  return scale > 0 ? static_cast<int>(std::ceil(std::abs(b - a) / ((step - 1) * scale) - 1e-9)) : 0;
+}
+
+double between(double a, double b, double t) { return a > 0 && b > 0 ? a * std::pow(b / a, t) : a + (b - a) * t; }
+
+bool active(const energy::Model& model, energy::Property p) {
+  return model.params().form_of(p) != energy::TermForm::Off;
+}
+
+}  // namespace
+
+int target_stages(const energy::Model& model, const std::vector<double>& x0, const Options& o) {
+  if (o.target_stages >= 0) return o.target_stages;
+  if (distance_from_reference(model, x0) <= kNearReference) return 0;
+  const Measures m = measures(model, x0);
+  const auto& p = model.params();
+  int stages = 0;
+  if (active(model, energy::Property::Volume)) stages = stages_between(m.volume, p.V0, kVolumeStep);
+  if (active(model, energy::Property::Ddad)) stages = std::max(stages, stages_between(m.delta_a, p.dA0, kAdeStep));
+  if (active(model, energy::Property::Diad))
+    stages = std::max(stages, stages_between(m.delta_a_prime, p.dA0_prime, kAdeStep));
+  return stages > 1 ? stages : 0;
+}
+
+std::vector<double> approach_targets(const energy::Model& model, const std::vector<double>& x0, const Options& o,
+                                     int stages, const Progress& progress, Monitor& mon, std::string& note) {
+  std::vector<double> x = x0;
+  const Measures start = measures(model, x0);
+  const energy::ModelParams& end = model.params();
+  Options loose = o;
+  loose.gtol = std::max(o.gtol, kStageGradient);
+  long evaluations = 0;
+  for (int k = 1; k < stages; ++k) {
+    // The stages share the run's evaluation budget; what they leave is the last stage's.
+    loose.max_evaluations = o.max_evaluations - mon.evaluations() - evaluations;
+    if (loose.max_evaluations <= 0) break;
+    const double t = static_cast<double>(k) / stages;
+    energy::ModelParams p = end;
+    if (active(model, energy::Property::Volume)) p.V0 = between(start.volume, end.V0, t);
+    if (active(model, energy::Property::Ddad)) p.dA0 = between(start.delta_a, end.dA0, t);
+    if (active(model, energy::Property::Diad)) p.dA0_prime = between(start.delta_a_prime, end.dA0_prime, t);
+    energy::Model stage = model.with_params(p);
+    Monitor m(stage, loose, progress);
+    const Result r = lbfgs(stage, x, loose, m);
+    x = r.x;
+    evaluations += m.evaluations();
+    if (r.stop_reason == "interrupted") break;
+  }
+  mon.add_evaluations(evaluations);
+  note = "targets reached in " + std::to_string(stages) + " stages from V = " + std::to_string(start.volume) +
+         ", ΔA = " + std::to_string(start.delta_a) + ", ΔA′ = " + std::to_string(start.delta_a_prime) + " (" +
+         std::to_string(evaluations) + " evaluations before the last); ";
+  return x;
+}
+
+}  // namespace rbc::solver

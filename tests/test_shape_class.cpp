@@ -1,0 +1,110 @@
+// The shape classifier on meshes built for the purpose: each synthetic shape has a known class,
+// so the classifier's verdict and its criteria can be checked without running the model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "geometry/shape_class.h"
+#include "mesh/shapes.h"
+
+using namespace rbc;
+
+namespace {
+
+// The unit icosphere with every vertex mapped by f(x, y, z) → (X, Y, Z).
+mesh::Surface mapped(int level, const std::function<void(double*)>& f) {
+  mesh::Surface s = mesh::unit_icosphere(level);
+  for (std::size_t i = 0; i < s.x.size(); i += 3) f(&s.x[i]);
+  return s;
+}
+
+// Evans–Fung biconcave disc (the classic fit to red cells), diameter 2·3.91 µm.
+mesh::Surface biconcave_disc(int level) {
+  return mapped(level, [](double* p) {
+    const double R = 3.91, r2 = p[0] * p[0] + p[1] * p[1];
+    const double z = 0.5 * R * p[2] * (0.207 + 2.003 * r2 - 1.123 * r2 * r2);
+    p[0] *= R, p[1] *= R, p[2] = z;
+  });
+}
+
+// An oblate ellipsoid whose points are all lowered by depth·(1 − ρ²): the upper face becomes
+// concave (the cup), the lower one bulges (convex), the wall keeps its thickness.
+mesh::Surface cup(int level, double depth) {
+  return mapped(level, [depth](double* p) {
+    const double r2 = p[0] * p[0] + p[1] * p[1];
+    p[0] *= 3.9, p[1] *= 3.9, p[2] = 1.2 * p[2] - depth * (1 - r2);
+  });
+}
+
+// A sphere of radius 3.34 µm with `n` Gaussian spicules on Fibonacci directions.
+mesh::Surface bumpy_sphere(int level, int n, double height, double width) {
+  return mapped(level, [=](double* p) {
+    double r = 1;
+    for (int k = 0; k < n; ++k) {
+      const double z = 1 - (2 * k + 1.0) / n, rho = std::sqrt(1 - z * z), phi = k * M_PI * (3 - std::sqrt(5.0));
+      const double c = p[0] * rho * std::cos(phi) + p[1] * rho * std::sin(phi) + p[2] * z;
+      r += height * std::exp(-(1 - c) / (width * width));
+    }
+    for (int i = 0; i < 3; ++i) p[i] *= 3.34 * r;
+  });
+}
+
+geometry::ShapeClass classify(const mesh::Surface& s) { return geometry::classify_shape(s.mesh, s.x); }
+
+TEST(ShapeClass, BiconcaveDiscIsADiscocyte) {
+  for (int level : {3, 4}) {
+    const auto c = classify(biconcave_disc(level));
+    EXPECT_EQ(c.family, "discocyte") << "level " << level;
+    EXPECT_EQ(c.subclass, "D");
+    EXPECT_EQ(c.concave_regions, 2);
+    EXPECT_TRUE(c.opposite_dimples);
+    EXPECT_EQ(c.spicules, 0);
+    EXPECT_LT(c.crenation, 0.05);  // axisymmetric up to the icosphere's own facets
+  }
+}
+
+TEST(ShapeClass, CupsAreStomatocytesAndDeeperCupsRankDeeper) {
+  const auto shallow = classify(cup(4, 1.5)), deep = classify(cup(4, 4.0));
+  EXPECT_EQ(shallow.family, "stomatocyte");
+  EXPECT_EQ(deep.family, "stomatocyte");
+  EXPECT_EQ(shallow.concave_regions, 1);
+  EXPECT_FALSE(shallow.opposite_dimples);
+  // Depth of the graph construction: rim top c²/(4d), centre c − d, bottom −c − d (c = 1.2).
+  auto expected = [](double d) { return (1.44 / (4 * d) - (1.2 - d)) / (1.44 / (4 * d) + 1.2 + d); };
+  EXPECT_NEAR(shallow.cup_depth, expected(1.5), 0.03);
+  EXPECT_NEAR(deep.cup_depth, expected(4.0), 0.03);
+  EXPECT_EQ(shallow.subclass, "S I");
+  EXPECT_EQ(deep.subclass, "S II");
+  EXPECT_GT(shallow.cup_opening, 0.4);
+}
+
+TEST(ShapeClass, SpiculatedSphereIsAnEchinocyteWithItsSpiculesCounted) {
+  for (int n : {12, 20}) {
+    const auto c = classify(bumpy_sphere(5, n, 0.25, 0.12));
+    EXPECT_EQ(c.family, "echinocyte") << n << " spicules";
+    EXPECT_EQ(c.spicules, n);
+    EXPECT_EQ(c.subclass, "E IV");  // a near-spherical body
+    EXPECT_LT(c.roughness, geometry::kRough);
+  }
+}
+
+TEST(ShapeClass, SmoothSphereAndEllipsoidHaveNoSpiculesOrDimples) {
+  const auto sphere = classify(mapped(4, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; }));
+  EXPECT_EQ(sphere.family, "spherocyte");
+  EXPECT_NEAR(sphere.h_max, 1.0, 0.2);  // h = H·R is 1 on a sphere (the 12 five-valent vertices differ)
+  EXPECT_NEAR(sphere.h_min, 1.0, 0.2);
+  const auto oblate = classify(mapped(4, [](double* p) { p[0] *= 3.8, p[1] *= 3.8, p[2] *= 2.4; }));
+  EXPECT_EQ(oblate.family, "other");
+  EXPECT_EQ(oblate.subclass, "convex");
+}
+
+TEST(ShapeClass, VertexScaleNoiseIsCrumplingNotSpicules) {
+  auto s = mapped(4, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; });
+  mesh::perturb(s.x, 0.08, 7);  // about a third of an edge, at every vertex
+  const auto c = classify(s);
+  EXPECT_EQ(c.subclass, "crumpled");
+  EXPECT_GT(c.roughness, geometry::kRough);
+}
+
+}  // namespace
