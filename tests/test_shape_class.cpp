@@ -30,10 +30,10 @@ mesh::Surface biconcave_disc(int level) {
 
 // An oblate ellipsoid whose points are all lowered by depth·(1 − ρ²): the upper face becomes
 // concave (the cup), the lower one bulges (convex), the wall keeps its thickness.
-mesh::Surface cup(int level, double depth) {
-  return mapped(level, [depth](double* p) {
+mesh::Surface cup(int level, double radius, double depth) {
+  return mapped(level, [=](double* p) {
     const double r2 = p[0] * p[0] + p[1] * p[1];
-    p[0] *= 3.9, p[1] *= 3.9, p[2] = 1.2 * p[2] - depth * (1 - r2);
+    p[0] *= radius, p[1] *= radius, p[2] = 1.2 * p[2] - depth * (1 - r2);
   });
 }
 
@@ -65,7 +65,7 @@ TEST(ShapeClass, BiconcaveDiscIsADiscocyte) {
 }
 
 TEST(ShapeClass, CupsAreStomatocytesAndDeeperCupsRankDeeper) {
-  const auto shallow = classify(cup(4, 1.5)), deep = classify(cup(4, 4.0));
+  const auto shallow = classify(cup(4, 3.9, 1.5)), deep = classify(cup(4, 5.0, 4.0));
   EXPECT_EQ(shallow.family, "stomatocyte");
   EXPECT_EQ(deep.family, "stomatocyte");
   EXPECT_EQ(shallow.concave_regions, 1);
@@ -74,8 +74,8 @@ TEST(ShapeClass, CupsAreStomatocytesAndDeeperCupsRankDeeper) {
   auto expected = [](double d) { return (1.44 / (4 * d) - (1.2 - d)) / (1.44 / (4 * d) + 1.2 + d); };
   EXPECT_NEAR(shallow.cup_depth, expected(1.5), 0.03);
   EXPECT_NEAR(deep.cup_depth, expected(4.0), 0.03);
-  EXPECT_EQ(shallow.subclass, "S I");
-  EXPECT_EQ(deep.subclass, "S II");
+  EXPECT_EQ(shallow.subclass, "S I");  // a wide, deep bowl: S II; the same bowl made round is S III or S IV
+  EXPECT_EQ(deep.subclass, "S II") << "asphericity " << deep.asphericity << ", depth " << deep.cup_depth;
   EXPECT_GT(shallow.cup_opening, 0.4);
 }
 

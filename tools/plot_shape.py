@@ -4,46 +4,21 @@ like the paper's Fig. 8) from a run's final.vtp.
 
 Usage: tools/plot_shape.py final.vtp shape.png
 """
-import re
+import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
-
-
-def read_vtp(path):
-    text = open(path).read()
-    arrays = {}
-    for m in re.finditer(r'<DataArray[^>]*Name="([^"]+)"[^>]*>(.*?)</DataArray>', text, re.S):
-        arrays[m.group(1)] = np.array(m.group(2).split(), dtype=float)
-    return arrays["Points"].reshape(-1, 3), arrays["connectivity"].astype(int).reshape(-1, 3), arrays["curvature"]
-
-
-def principal_frame(x):
-    c = x - x.mean(axis=0)
-    w, v = np.linalg.eigh(c.T @ c)
-    return c @ v[:, [2, 1, 0]]  # x: widest, z: the symmetry axis (least spread)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from shapes_lib import draw_3d, np, plt, principal_frame, read_vtp  # noqa: E402
 
 
 def main():
     x, faces, curv = read_vtp(sys.argv[1])
     x = principal_frame(x)
-    face_curv = curv[faces].mean(axis=1)
-    lim = max(np.percentile(np.abs(face_curv), 98), 1e-12)
-    colours = plt.cm.bwr((np.clip(face_curv / lim, -1, 1) + 1) / 2)
+    lim = max(np.percentile(np.abs(curv[faces].mean(axis=1)), 98), 1e-12)
     fig = plt.figure(figsize=(14, 4.8))
-    r = 0.62 * np.abs(x).max()
-    for k, (title, elev, azim) in enumerate([("side view (tilted 20°)", 20, -90), ("top view", 90, -90)]):
+    for k, (title, elev) in enumerate([("side view (tilted 20°)", 20), ("top view", 90)]):
         ax = fig.add_subplot(1, 3, k + 1, projection="3d")
-        ax.add_collection3d(Poly3DCollection(x[faces], facecolors=colours, edgecolor="none"))
-        ax.set_xlim(-r, r), ax.set_ylim(-r, r), ax.set_zlim(-r, r)
-        ax.set_box_aspect((1, 1, 1))
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_axis_off()
+        draw_3d(ax, x, faces, curv, lim, elev=elev, azim=-90)
         ax.set_title(title)
     # Cross-section through the axis: the outline that shows dimples and cups.
     ax = fig.add_subplot(1, 3, 3)

@@ -174,7 +174,7 @@ int sweep(const SweepArgs& a) {
           }
         }
         fs::remove_all(cdir);  // leftovers of a run that never got to its first checkpoint
-        if (!st.scene.empty()) args.push_back(st.scene);
+        if (!c.scene.empty()) args.push_back(c.scene);
         args.insert(args.end(), {"--out", cdir.string()});
         for (const std::string& kv : config::set_arguments(c.set)) args.insert(args.end(), {"--set", kv});
         if (!start.empty())

@@ -147,10 +147,10 @@ Study load_study(const std::string& path) {
       std::vector<const toml::node*> nodes = common_nodes;
       for (auto&& [k, v] : *ct) {
         const std::string key(k.str());
-        if (key == "name" || key == "start_from") {
+        if (key == "name" || key == "start_from" || key == "scene") {
           auto str = v.value_exact<std::string>();
           if (!str) fail(path, &v, "case." + key, "expected a string");
-          (key == "name" ? sc.name : sc.start_from) = *str;
+          (key == "name" ? sc.name : key == "scene" ? sc.scene : sc.start_from) = *str;
         } else if (key == "set") {
           if (!v.is_table()) fail(path, &v, "case.set", "expected a table of KEY = VALUE");
           Overrides own;
@@ -158,10 +158,11 @@ Study load_study(const std::string& path) {
           for (const auto& kv : own) add_input(kv.first);
           sc.set.insert(sc.set.end(), own.begin(), own.end());
         } else {
-          fail(path, &v, "case." + key, "unknown key (a case has name, start_from, set)");
+          fail(path, &v, "case." + key, "unknown key (a case has name, scene, start_from, set)");
         }
       }
       if (!safe_name(sc.name)) fail(path, &c, "case.name", "every case needs a name usable as a folder name");
+      sc.scene = sc.scene.empty() ? s.scene : absolute(sc.scene, path);
       case_nodes.push_back(&c);
       value_nodes.push_back(nodes);
       s.cases.push_back(std::move(sc));
@@ -195,6 +196,7 @@ Study load_study(const std::string& path) {
     for (long count = 0;; ++count) {
       StudyCase sc;
       sc.set = common;
+      sc.scene = s.scene;
       sc.start_from = grid_start;
       std::vector<const toml::node*> nodes = common_nodes;
       char prefix[24];
@@ -227,10 +229,10 @@ Study load_study(const std::string& path) {
     // The case as a scene: any bad key or value is reported here, with the study line.
     try {
       const auto args = set_arguments(c.set);
-      if (s.scene.empty())
+      if (c.scene.empty())
         default_scene(args);
       else
-        load_scene(s.scene, args);
+        load_scene(c.scene, args);
     } catch (const InputError& e) {
       long line = line_of(case_nodes[i]);
       const std::string msg = e.what();

@@ -13,6 +13,7 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 
 struct StudyCase {
   std::string name;        // also its folder name under cases/
+  std::string scene;       // absolute path of its scene: the study's, or the case's own
   Overrides set;           // the study's [set], then this case's own values
   std::string start_from;  // continuation: the case whose final mesh this one starts from
 };

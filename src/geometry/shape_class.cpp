@@ -176,13 +176,18 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   } else if (flat && (c.spicules >= 1 || c.crenation >= kCrenated)) {
     c.family = "echinocyte", c.subclass = "E I";  // a disc whose outline is crenated
   } else if (c.opposite_dimples) {
-    if (flat)
+    // Dimples are gently curved; creases (h far below −1) mean invaginations folded inward.
+    if (flat && c.h_min > kCrease)
       c.family = "discocyte", c.subclass = "D";
     else
       c.family = "other", c.subclass = "double invagination";
   } else if (!concave.empty()) {
     c.family = "stomatocyte";
-    c.subclass = c.cup_depth < 0.35 ? "S I" : c.cup_depth < 0.6 ? "S II" : c.cup_opening >= 0.4 ? "S III" : "S IV";
+    // Shallow cup, deep bowl, deep invagination in a thickened body, nearly round cell.
+    c.subclass = c.asphericity < kRoundCup                                   ? "S IV"
+                 : c.cup_depth < kShallowCup                                 ? "S I"
+                 : c.cup_depth < kDeepCup && c.asphericity >= kFlatCup ? "S II"
+                                                                             : "S III";
   } else if (c.asphericity < 0.02) {
     c.family = "spherocyte", c.subclass = "sphere";
   } else {
