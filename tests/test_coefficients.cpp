@@ -37,7 +37,7 @@ TEST(Coefficients, DefaultSimulationSetMatchesModelSection54) {
   }
 }
 
-TEST(Coefficients, FixedAtDKeepsTheDiscocyteCoefficientWhenTargetsMove) {
+TEST(Coefficients, FixedKeepsTheDiscocyteCoefficientWhenTargetsMove) {
   ModelParams p;
   const double kd = nonlinear_khat(p, Property::Ddad);
   p.dA0 = 0.08;

@@ -296,13 +296,14 @@ const std::vector<Entry>& schema() {
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
         choice<AdeKhat>("model.ade_khat",
-                        "ADE coefficients k̂ (MODEL §10): from the discocyte limits (ade_khat_dA0*), Eq. 28 with "
+                        "ADE coefficients k̂ (MODEL §10): fixed at the limits of the reference targets ade_khat_dA0* "
+                        "(default: the discocyte's), Eq. 28 with "
                         "this scene's limits, or hybrid (DDAD per stage, DIAD from the discocyte)",
                         REF(model.ade_khat),
-                        {{"fixed_at_D", AdeKhat::FixedAtD}, {"per_stage", AdeKhat::PerStage}, {"hybrid", AdeKhat::Hybrid}}),
-        real("model.ade_khat_dA0", "ΔA0 whose limits fix the DDAD k̂ under fixed_at_D", Dim::Area,
+                        {{"fixed", AdeKhat::Fixed}, {"per_stage", AdeKhat::PerStage}, {"hybrid", AdeKhat::Hybrid}}),
+        real("model.ade_khat_dA0", "ΔA0 whose limits fix the DDAD k̂ under ade_khat = fixed (default: the discocyte's)", Dim::Area,
              REF(model.ade_khat_dA0), 0, big),
-        real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed_at_D and hybrid", Dim::Area,
+        real("model.ade_khat_dA0_prime", "ΔA0′ whose limits fix the DIAD k̂ under fixed and hybrid (default: the discocyte's)", Dim::Area,
              REF(model.ade_khat_dA0_prime), 0, big),
         real("model.D0", "leaflet separation", Dim::Length, REF(model.D0), 0, big, true),
         choice<ElementSizes>("model.element_sizes",

@@ -42,7 +42,7 @@ Coefficient coefficient(const ModelParams& p, Property prop) {
 }
 
 double nonlinear_khat(const ModelParams& p, Property prop) {
-  const bool fixed = (p.ade_khat == AdeKhat::FixedAtD && (prop == Property::Ddad || prop == Property::Diad)) ||
+  const bool fixed = (p.ade_khat == AdeKhat::Fixed && (prop == Property::Ddad || prop == Property::Diad)) ||
                      (p.ade_khat == AdeKhat::Hybrid && prop == Property::Diad);
   if (fixed) {
     ModelParams d = p;
@@ -97,7 +97,7 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
   need(!nonlinear(Property::Diad) || p.dA0_prime > 0, "targets.dA0_prime",
        "the nonlinear DIAD term needs dA0_prime > 0 (its limits are multiples of dA0_prime), got " + v(p.dA0_prime));
   need(p.ade_khat == AdeKhat::PerStage || (p.ade_khat_dA0 > 0 && p.ade_khat_dA0_prime > 0), "model.ade_khat_dA0",
-       "ade_khat = \"fixed_at_D\" needs positive ade_khat_dA0 and ade_khat_dA0_prime");
+       "ade_khat = \"fixed\" needs positive ade_khat_dA0 and ade_khat_dA0_prime");
   need(p.A0 > 0, "targets.A0", "target area A0 must be > 0");
   need(p.V0 > 0, "targets.V0", "target volume V0 must be > 0");
   if (p.A0 > 0 && p.V0 > 0) {

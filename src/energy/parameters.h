@@ -20,9 +20,9 @@ std::string_view property_key(Property p);
 enum class TermForm { Off, Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
 enum class BendingScale { TwoPi, Pi };          // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
-// MODEL §10 / SDE_PROBE: ADE k̂ from the discocyte limits, from the stage's own (Eq. 28), or the
-// hybrid: DDAD from the stage's, DIAD from the discocyte's.
-enum class AdeKhat { FixedAtD, PerStage, Hybrid };
+// MODEL §10 / SDE_PROBE: ADE k̂ fixed at the limits of reference targets (by default the
+// discocyte's), from the stage's own (Eq. 28), or the hybrid: DDAD the stage's, DIAD the reference's.
+enum class AdeKhat { Fixed, PerStage, Hybrid };
 // l0, a0 of the coefficient formulas: the mesh's own (a0 = A0/#T, l0 the equilateral edge of that
 // area; MODEL §2: that is how [T]'s 0.251, 0.0273 arise at 2562 vertices), or the given values.
 enum class ElementSizes { Mesh, Given };
@@ -33,8 +33,8 @@ struct ModelParams {
   int n = 2;  // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
-  AdeKhat ade_khat = AdeKhat::FixedAtD;
-  double ade_khat_dA0 = 0.17, ade_khat_dA0_prime = 0.259;  // the discocyte targets k̂ is fixed at
+  AdeKhat ade_khat = AdeKhat::Fixed;
+  double ade_khat_dA0 = 0.17, ade_khat_dA0_prime = 0.259;  // reference targets k̂ is fixed at (D's)
 
   // Moduli (ε/l², ε, ε/l², ε/l², ε/l³, ε, ε).
   double ks = 600, kb = 48, ka = 2.4e4, kA = 2.414e5, kv = 2.414e4, kad = 180, kad_prime = 180;
@@ -78,7 +78,7 @@ struct Coefficient {
 /// follows `ade_khat` (see nonlinear_khat).
 Coefficient coefficient(const ModelParams& p, Property prop);
 /// k̂ used by the nonlinear term: K/r^n with this scene's limits, except for the ADE terms under
-/// AdeKhat::FixedAtD (both) or Hybrid (DIAD only), where r comes from the limits of
+/// AdeKhat::Fixed (both) or Hybrid (DIAD only), where r comes from the limits of
 /// (ade_khat_dA0, ade_khat_dA0_prime).
 double nonlinear_khat(const ModelParams& p, Property prop);
 
