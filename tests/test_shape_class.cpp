@@ -99,6 +99,16 @@ TEST(ShapeClass, SmoothSphereAndEllipsoidHaveNoSpiculesOrDimples) {
   EXPECT_EQ(oblate.subclass, "convex");
 }
 
+TEST(ShapeClass, FlatTriangleWithSharpCornersIsAPlateNotAnEchinocyte) {
+  // An oblate ellipsoid whose outline is pulled out at three azimuths into sharp corners.
+  const auto c = classify(mapped(4, [](double* p) {
+    const double phi = std::atan2(p[1], p[0]), r = 4.0 * (1 + 0.45 * std::pow(std::cos(1.5 * phi), 8));
+    p[0] *= r, p[1] *= r, p[2] *= 1.0;
+  }));
+  EXPECT_EQ(c.subclass, "polygonal plate") << c.spicules << " spicules, crenation " << c.crenation << ", asphericity "
+                                           << c.asphericity;
+}
+
 TEST(ShapeClass, VertexScaleNoiseIsCrumplingNotSpicules) {
   auto s = mapped(4, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; });
   mesh::perturb(s.x, 0.08, 7);  // about a third of an edge, at every vertex

@@ -80,7 +80,8 @@ def load_shape(run_dir):
 # One colour per shape class, from the deepest stomatocyte (blue) through the discocyte (green)
 # to the most crenated echinocyte (red); shapes outside the S-D-E series are grey.
 CLASS_ORDER = ["S IV", "S III", "S II", "S I", "D", "E I", "E II", "E III", "E IV", "sphere", "convex",
-               "double invagination", "crumpled"]
+               "double invagination", "polygonal plate", "crumpled"]
 CLASS_COLOURS = {"S IV": "#08306b", "S III": "#2171b5", "S II": "#6baed6", "S I": "#c6dbef", "D": "#41ab5d",
                  "E I": "#fee391", "E II": "#fdae6b", "E III": "#e6550d", "E IV": "#a63603", "sphere": "#bdbdbd",
-                 "convex": "#969696", "double invagination": "#636363", "crumpled": "#000000"}
+                 "convex": "#969696", "double invagination": "#636363", "polygonal plate": "#d9d9d9",
+                 "crumpled": "#000000"}

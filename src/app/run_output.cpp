@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "geometry/measures.h"
+#include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
 #include "util/version.h"
@@ -102,6 +103,8 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
             {"relative_change_local", r.e_local}}},
           {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
           {"pinned_edges", pinned},
+          // The model has no self-avoidance: deep cups and tubes may pass through themselves.
+          {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
           {"shape", shape_json(geometry::classify_shape(model.mesh(), r.x))},
           {"energy", energy},
           {"measures",

@@ -58,7 +58,7 @@ void write_results(const std::string& path, const config::Study& study, const st
   out << "case,start_from";
   for (const auto& k : study.inputs) out << ',' << k;
   out << ",status,stop_reason,exit_code,converged,iterations,evaluations,wall_time_s,gradient_inf_norm,"
-         "worst_limit_fraction,worst_limit_term,pinned_edges";
+         "worst_limit_fraction,worst_limit_term,pinned_edges,self_intersections";
   for (const char* m : kMeasures) out << ',' << m;
   out << ",energy_total";
   for (const char* t : kTerms) out << ",energy_" << t;
@@ -90,7 +90,8 @@ void write_results(const std::string& path, const config::Study& study, const st
     out << ',' << status << ',' << number(at("stop_reason")) << ',' << o.exit_code << ',' << number(at("converged"))
         << ',' << number(at("iterations")) << ',' << number(at("evaluations")) << ',' << number(at("wall_time_s"))
         << ',' << number(at("residuals", "gradient_inf_norm")) << ',' << number(at("worst_limit", "fraction")) << ','
-        << number(at("worst_limit", "term")) << ',' << number(at("pinned_edges"));
+        << number(at("worst_limit", "term")) << ',' << number(at("pinned_edges")) << ','
+        << number(at("self_intersections"));
     for (const char* m : kMeasures) out << ',' << number(at("measures", m));
     out << ',' << number(at("energy", "total"));
     for (const char* t : kTerms) out << ',' << number(at("energy", t));

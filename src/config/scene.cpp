@@ -282,6 +282,10 @@ const std::vector<Entry>& schema() {
         real("start.perturb", "uniform random displacement amplitude per coordinate", Dim::Length, REF(start.perturb),
              0, big),
         integer("start.seed", "seed of the random perturbation", REF(start.seed), 0, 1L << 62),
+        boolean("start.allow_self_intersection",
+                "accept a start mesh that passes through itself: continuation from a shape of this model, which "
+                "has no self-avoidance (summary.json reports self_intersections)",
+                REF(start.allow_self_intersection)),
         // model
         word("model.form", "what terms.X = \"on\" means: the paper's nonlinear barrier form or the classic linear form",
              REF(form), {"nonlinear", "classic"}),

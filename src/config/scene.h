@@ -30,6 +30,7 @@ struct StartSpec {
   std::string file;
   double perturb = 0;  // uniform noise amplitude per coordinate
   std::int64_t seed = 1;
+  bool allow_self_intersection = false;  // continuation from a self-touching shape (no self-avoidance)
 };
 
 struct SolverSpec {

@@ -35,7 +35,8 @@ std::vector<double> sphere_start(const mesh::Surface& ref) {
   return x;
 }
 
-// A membrane that passes through itself has no meaningful volume or area difference.
+// A membrane that passes through itself has no meaningful volume or area difference (a start may
+// be allowed to, see start.allow_self_intersection: the model has no self-avoidance).
 void check_embedded(const mesh::TriMesh& m, const std::vector<double>& x, const std::string& what) {
   if (const int n = mesh::count_self_intersections(m, x))
     throw InputError(what + ": " + std::to_string(n) + " pairs of faces intersect (the surface passes through itself)");
@@ -64,7 +65,7 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   }
   if (s.start.perturb > 0) mesh::perturb(start, s.start.perturb, static_cast<std::uint64_t>(s.start.seed));
   mesh::check_geometry(ref.mesh, start, "start mesh");
-  check_embedded(ref.mesh, start, "start mesh");
+  if (!s.start.allow_self_intersection) check_embedded(ref.mesh, start, "start mesh");
   return {std::move(ref), std::move(start)};
 }
 

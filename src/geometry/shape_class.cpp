@@ -170,6 +170,8 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   const bool flat = c.asphericity >= 0.05;
   if (c.roughness > kRough) {
     c.family = "other", c.subclass = "crumpled";  // mesh-scale, not a cell shape: refine or smooth
+  } else if (concave.empty() && c.asphericity >= kPlate && c.crenation >= kPlateCorners && c.spicules <= 6) {
+    c.family = "other", c.subclass = "polygonal plate";  // a flat polygon with a few sharp corners
   } else if (c.spicules >= 6 || (c.spicules >= 3 && c.asphericity < 0.10)) {
     c.family = "echinocyte";
     c.subclass = c.asphericity < 0.04 ? "E IV" : c.asphericity < 0.10 ? "E III" : "E II";

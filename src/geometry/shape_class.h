@@ -32,7 +32,7 @@ struct ShapeClass {
 inline constexpr double kSpiculeRegion = 3.5, kSpiculePeak = 5.0, kSpiculeMaxArea = 0.05, kSpiculeMaxExtent = 0.5;
 inline constexpr double kConcave = -0.2, kConcaveArea = 0.02;
 inline constexpr double kCrenated = 0.08, kRough = 1.0;
-inline constexpr double kCrease = -6;
+inline constexpr double kCrease = -6, kPlate = 0.10, kPlateCorners = 0.3;
 inline constexpr double kShallowCup = 0.5, kDeepCup = 0.85, kFlatCup = 0.08, kRoundCup = 0.035;
 inline constexpr int kSmoothing = 2;
 

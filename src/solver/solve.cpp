@@ -27,8 +27,23 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
                                     : stages > 1 ? approach_targets(continued, x0, o, stages, progress, mon, note)
                                                  : x0;
   if (o.resume && o.method != "lbfgs" && o.method != "verlet") mon.add_evaluations(o.resume->evaluations);
-  if (o.method == "lbfgs")
+  if (o.method == "lbfgs") {
     r = lbfgs(model, start, o, mon);
+    // A direct start that fails its line search, typically because a strong ADE push drives
+    // elements into their barriers from the stress-free shape (the level-4 S IV stage: 63
+    // evaluations), is redone from x0 with staged targets, counted in the same budget.
+    if (r.stop_reason == "line_search" && stages <= 1 && o.target_stages < 0 && !o.resume) {
+      const int retry = stages_needed(continued, x0);
+      if (retry > 1) {
+        const long direct = mon.evaluations();
+        std::string staged;
+        const std::vector<double> s = approach_targets(continued, x0, o, retry, progress, mon, staged);
+        note = "direct start stopped (line_search after " + std::to_string(direct) +
+               " evaluations, counted); " + staged;
+        r = lbfgs(model, s, o, mon);
+      }
+    }
+  }
   else if (o.method == "nlopt")
     r = nlopt_lbfgs(model, start, o, mon);
   else if (o.method == "verlet")

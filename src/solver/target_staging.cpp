@@ -63,6 +63,10 @@ bool active(const energy::Model& model, energy::Property p) {
 int target_stages(const energy::Model& model, const std::vector<double>& x0, const Options& o) {
   if (o.target_stages >= 0) return o.target_stages;
   if (distance_from_reference(model, x0) <= kNearReference) return 0;
+  return stages_needed(model, x0);
+}
+
+int stages_needed(const energy::Model& model, const std::vector<double>& x0) {
   const Measures m = measures(model, x0);
   const auto& p = model.params();
   int stages = 0;

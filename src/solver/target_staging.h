@@ -30,6 +30,10 @@ namespace rbc::solver {
 /// target (ΔA0, ΔA0′) by more than 25 %, counted from the start's own V, ΔA, ΔA′.
 int target_stages(const energy::Model& model, const std::vector<double>& x0, const Options& options);
 
+/// The stages the targets need from x0 (≤ 15 % in V, ≤ 25 % in ΔA0, ΔA0′ each), whatever the
+/// start; 0 if one step will do. solve() uses it when a direct start fails (see solve.cpp).
+int stages_needed(const energy::Model& model, const std::vector<double>& x0);
+
 /// Runs the intermediate stages (targets between the start's values and the scene's, each stage
 /// to ‖∇U‖∞ ≤ 0.1 ε/µm: they only steer the path) and returns the final stage's start. Their
 /// evaluations are added to `mon`; `note` says what was done. An interrupted stage ends the
