@@ -17,6 +17,8 @@
 namespace rbc::config {
 namespace {
 
+constexpr long kMaxCases = 10000;  // each case is validated as a scene up front
+
 // A value as TOML text, numbers in their shortest exact form (0.05, not 0.050000000000000003).
 std::string value_text(const toml::node& n) {
   if (const auto* f = n.as_floating_point()) {
@@ -190,6 +192,11 @@ Study load_study(const std::string& path) {
       }
     };
     collect(*g, "");
+    double combinations = 1;
+    for (const auto& ax : axes) combinations *= static_cast<double>(ax.second->size());
+    if (combinations > kMaxCases)
+      fail(path, n, "grid", std::to_string(static_cast<long long>(combinations)) + " combinations (at most " +
+                                std::to_string(kMaxCases) + " cases; split the study)");
     // Every combination; the keys in alphabetical order (toml++ keeps tables sorted), the first
     // varying slowest.
     std::vector<std::size_t> index(axes.size(), 0);
