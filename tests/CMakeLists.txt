@@ -81,3 +81,5 @@ rbc_cli_test(sweep_resumed "sweep resumed: 4 complete rows" ${CMAKE_CURRENT_SOUR
 rbc_cli_refuses(sweep_bad_case "bad_study.toml:7: case '000_kss=600.0_dA0=0.1': .*key 'moduli.kss': unknown key" "${RBC}|sweep|${D}/bad_study.toml")
 rbc_cli_refuses(sweep_start_order "bad_study_order.toml:3: key 'start_from': case 'E1' starts from 'D', which is not a case listed before it" "${RBC}|sweep|${D}/bad_study_order.toml")
 rbc_cli_refuses(sweep_too_many_cases "bad_study_huge.toml:2: key 'grid': 10100 combinations \\(at most 10000 cases" "${RBC}|sweep|${D}/bad_study_huge.toml")
+# Fuzz findings (tools/fuzz/run), kept as regression inputs: each must be refused with its line.
+rbc_cli_refuses(fuzz_oom_vertex_count "oom_vertex_count.off:3: bad vertex coordinate" "${RBC}|mesh;check|${D}/fuzz/oom_vertex_count.off")

@@ -91,8 +91,11 @@ Surface read_off(const std::string& path, std::istream& in) {
     line >> nv;
   }
   if (!(line >> nf >> ne) || nv <= 0 || nf <= 0) r.fail("expected 'nvertices nfaces nedges' with positive counts");
+  // The header's count is not trusted with memory: a corrupt header claiming 1e8 vertices would
+  // reserve 2.7 GB before the first vertex line is read (fuzz finding, tests/data/fuzz/).
+  constexpr int kTrustedReserve = 1 << 20;
   std::vector<double> x;
-  x.reserve(3 * nv);
+  x.reserve(3 * static_cast<std::size_t>(std::min(nv, kTrustedReserve)));
   for (int i = 0; i < nv; ++i) {
     if (!r.next(line)) r.fail("file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
     read_vertex(r, line, x);
