@@ -50,7 +50,9 @@ mesh::Surface bumpy_sphere(int level, int n, double height, double width) {
   });
 }
 
-geometry::ShapeClass classify(const mesh::Surface& s) { return geometry::classify_shape(s.mesh, s.x); }
+geometry::ShapeClass classify(const mesh::Surface& s) {
+  return geometry::classify_shape(s.mesh, s.x);
+}
 
 TEST(ShapeClass, BiconcaveDiscIsADiscocyte) {
   for (int level : {3, 4}) {
@@ -105,8 +107,8 @@ TEST(ShapeClass, FlatTriangleWithSharpCornersIsAPlateNotAnEchinocyte) {
     const double phi = std::atan2(p[1], p[0]), r = 4.0 * (1 + 0.45 * std::pow(std::cos(1.5 * phi), 8));
     p[0] *= r, p[1] *= r, p[2] *= 1.0;
   }));
-  EXPECT_EQ(c.subclass, "polygonal plate") << c.spicules << " spicules, crenation " << c.crenation << ", asphericity "
-                                           << c.asphericity;
+  EXPECT_EQ(c.subclass, "polygonal plate")
+      << c.spicules << " spicules, crenation " << c.crenation << ", asphericity " << c.asphericity;
 }
 
 TEST(ShapeClass, VertexScaleNoiseIsCrumplingNotSpicules) {

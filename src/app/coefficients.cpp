@@ -47,9 +47,9 @@ int coefficients(const SceneArgs& a) {
                             .c_str());
   } else {
     std::printf("(k̂ model: the coefficient this scene's nonlinear terms use, n̂ = %d, ade_khat = %s)\n", s.model.n,
-                s.model.ade_khat == energy::AdeKhat::Fixed  ? "fixed"
+                s.model.ade_khat == energy::AdeKhat::Fixed    ? "fixed"
                 : s.model.ade_khat == energy::AdeKhat::Hybrid ? "hybrid"
-                                                               : "per_stage");
+                                                              : "per_stage");
   }
   return kOk;
 }

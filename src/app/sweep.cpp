@@ -38,7 +38,9 @@ nlohmann::json read_summary(const fs::path& dir) {
   }
 }
 
-bool finished(const nlohmann::json& s) { return s.is_object() && s.value("stop_reason", "") != "interrupted"; }
+bool finished(const nlohmann::json& s) {
+  return s.is_object() && s.value("stop_reason", "") != "interrupted";
+}
 
 // The evaluation budget a case asks for now ("" if it keeps the scene's).
 std::string budget_of(const config::StudyCase& c) {
@@ -205,8 +207,8 @@ int sweep(const SweepArgs& a) {
       o.state = "interrupted", o.note = "resumes from its checkpoint when the sweep is run again";
     } else {
       o.state = "failed";
-      o.note = WIFSIGNALED(status) ? "crashed with signal " + std::to_string(WTERMSIG(status))
-                                   : last_line(cdir / "log.txt");
+      o.note =
+          WIFSIGNALED(status) ? "crashed with signal " + std::to_string(WTERMSIG(status)) : last_line(cdir / "log.txt");
     }
     ++completed;
     write_results(results, st, cases.string(), out);
@@ -233,7 +235,8 @@ int sweep(const SweepArgs& a) {
     if (out[i].state == "interrupted") ++left;
   }
   if (!a.quiet)
-    std::fprintf(stderr, "sweep %s: %zu cases: %zu converged, %d not converged, %d failed or skipped, %d interrupted\n%s\n",
+    std::fprintf(stderr,
+                 "sweep %s: %zu cases: %zu converged, %d not converged, %d failed or skipped, %d interrupted\n%s\n",
                  st.name.c_str(), n, n - not_converged - failed - left, not_converged, failed, left, results.c_str());
   if (interrupted || left) return kInterrupted;
   return not_converged || failed ? kNotConverged : kOk;

@@ -16,10 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kMeasures[] = {"area",         "volume",     "reduced_volume", "delta_a",     "delta_a_prime",
-                           "diameter",     "h_min",      "h_max",          "asphericity", "asphericity_inertia",
-                           "mean_length",  "mean_area",  "mean_curvature", "dimple_top",  "dimple_bottom",
-                           "mirror_asymmetry"};
+const char* kMeasures[] = {"area",           "volume",
+                           "reduced_volume", "delta_a",
+                           "delta_a_prime",  "diameter",
+                           "h_min",          "h_max",
+                           "asphericity",    "asphericity_inertia",
+                           "mean_length",    "mean_area",
+                           "mean_curvature", "dimple_top",
+                           "dimple_bottom",  "mirror_asymmetry"};
 const char* kTerms[] = {"spring", "bending", "local_area", "total_area", "volume", "ddad", "diad"};
 
 std::string csv_field(std::string s) {
@@ -84,7 +88,9 @@ void write_results(const std::string& path, const config::Study& study, const st
     };
     std::string status = o.state;
     if (s.is_object() && o.state != "failed" && o.state != "skipped")
-      status = at("stop_reason") == "interrupted" ? "interrupted" : at("converged") == true ? "converged" : "not_converged";
+      status = at("stop_reason") == "interrupted" ? "interrupted"
+               : at("converged") == true          ? "converged"
+                                                  : "not_converged";
     out << csv_field(c.name) << ',' << csv_field(c.start_from);
     for (const auto& k : study.inputs) out << ',' << value_of(c, k);
     out << ',' << status << ',' << number(at("stop_reason")) << ',' << o.exit_code << ',' << number(at("converged"))
@@ -104,7 +110,8 @@ void write_results(const std::string& path, const config::Study& study, const st
         std::ostringstream row;
         row.precision(6);
         row << ',' << k.family << ',' << csv_field(k.subclass) << ',' << k.spicules << ',' << k.concave_regions << ','
-            << k.cup_depth << ',' << k.cup_opening << ',' << k.crenation << ',' << k.h_max << ',' << k.h_min << ',' << k.roughness;
+            << k.cup_depth << ',' << k.cup_opening << ',' << k.crenation << ',' << k.h_max << ',' << k.h_min << ','
+            << k.roughness;
         shape = row.str();
       } catch (const std::exception&) {
         shape = ",NA,NA,NA,NA,NA,NA,NA,NA,NA,NA";

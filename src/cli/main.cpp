@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
 
   std::string classify_file;
   bool classify_json = false;
-  auto* c_class = app.add_subcommand("classify", "shape class of a mesh: stomatocyte S I-IV, discocyte, echinocyte E I-IV");
+  auto* c_class =
+      app.add_subcommand("classify", "shape class of a mesh: stomatocyte S I-IV, discocyte, echinocyte E I-IV");
   c_class->add_option("mesh", classify_file, "mesh file (.off/.ply/.obj), e.g. a run folder's final.ply")
       ->required()
       ->check(CLI::ExistingFile);

@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <functional>
 #include <set>
@@ -33,7 +33,9 @@ std::string value_text(const toml::node& n) {
   return os.str();
 }
 
-long line_of(const toml::node* n) { return n ? static_cast<long>(n->source().begin.line) : 0; }
+long line_of(const toml::node* n) {
+  return n ? static_cast<long>(n->source().begin.line) : 0;
+}
 
 [[noreturn]] void fail(const std::string& file, const toml::node* n, const std::string& key, const std::string& what) {
   throw InputError(located(file, line_of(n), "key '" + key + "': " + what));
@@ -93,7 +95,8 @@ Study load_study(const std::string& path) {
   }
   Study s;
   s.source = path;
-  static const std::set<std::string> known = {"name", "scene", "out", "jobs", "plot", "start_from", "set", "grid", "case"};
+  static const std::set<std::string> known = {"name",       "scene", "out",  "jobs", "plot",
+                                              "start_from", "set",   "grid", "case"};
   for (auto&& [k, v] : t)
     if (!known.count(std::string(k.str())))
       fail(path, &v, std::string(k.str()),
@@ -195,8 +198,9 @@ Study load_study(const std::string& path) {
     double combinations = 1;
     for (const auto& ax : axes) combinations *= static_cast<double>(ax.second->size());
     if (combinations > kMaxCases)
-      fail(path, n, "grid", std::to_string(static_cast<long long>(combinations)) + " combinations (at most " +
-                                std::to_string(kMaxCases) + " cases; split the study)");
+      fail(path, n, "grid",
+           std::to_string(static_cast<long long>(combinations)) + " combinations (at most " +
+               std::to_string(kMaxCases) + " cases; split the study)");
     // Every combination; the keys in alphabetical order (toml++ keeps tables sorted), the first
     // varying slowest.
     std::vector<std::size_t> index(axes.size(), 0);

@@ -19,12 +19,12 @@ struct StudyCase {
 };
 
 struct Study {
-  std::string source;       // the study file
-  std::string name;         // default output folder name
-  std::string scene;        // absolute path of the base scene ("" = built-in defaults)
-  std::string output_dir;   // "out" key, absolute; empty: out/<name>
-  int jobs = 1;             // default of -j
-  bool plot = true;         // shape.png per case
+  std::string source;               // the study file
+  std::string name;                 // default output folder name
+  std::string scene;                // absolute path of the base scene ("" = built-in defaults)
+  std::string output_dir;           // "out" key, absolute; empty: out/<name>
+  int jobs = 1;                     // default of -j
+  bool plot = true;                 // shape.png per case
   std::vector<std::string> inputs;  // the keys that vary between cases: results.csv columns
   std::vector<StudyCase> cases;     // explicit [[case]] entries first, then the grid
 };

@@ -186,10 +186,10 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   } else if (!concave.empty()) {
     c.family = "stomatocyte";
     // Shallow cup, deep bowl, deep invagination in a thickened body, nearly round cell.
-    c.subclass = c.asphericity < kRoundCup                                   ? "S IV"
-                 : c.cup_depth < kShallowCup                                 ? "S I"
+    c.subclass = c.asphericity < kRoundCup                             ? "S IV"
+                 : c.cup_depth < kShallowCup                           ? "S I"
                  : c.cup_depth < kDeepCup && c.asphericity >= kFlatCup ? "S II"
-                                                                             : "S III";
+                                                                       : "S III";
   } else if (c.asphericity < 0.02) {
     c.family = "spherocyte", c.subclass = "sphere";
   } else {
@@ -198,6 +198,8 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   return c;
 }
 
-std::string describe(const ShapeClass& c) { return c.family + " (" + c.subclass + ")"; }
+std::string describe(const ShapeClass& c) {
+  return c.family + " (" + c.subclass + ")";
+}
 
 }  // namespace rbc::geometry

@@ -14,15 +14,15 @@
 namespace rbc::geometry {
 
 struct ShapeClass {
-  std::string family;    // stomatocyte | discocyte | echinocyte | spherocyte | other
-  std::string subclass;  // S I … S IV, D, E I … E IV, sphere, or what "other" is
+  std::string family;       // stomatocyte | discocyte | echinocyte | spherocyte | other
+  std::string subclass;     // S I … S IV, D, E I … E IV, sphere, or what "other" is
   int spicules = 0;         // regions of smoothed h > kSpiculeRegion that reach h > kSpiculePeak, small and compact
   int concave_regions = 0;  // regions of smoothed h < kConcave covering ≥ kConcaveArea of the area
   bool opposite_dimples = false;  // the two largest concave regions face opposite ways
-  double cup_depth = 0;    // deepest concave point below the rim, / height along the cup axis (0 if no cup)
-  double cup_opening = 0;  // widest concave point from the axis, / widest point of the cell
-  double crenation = 0;    // (max − min)/mean of the outline radius over 24 azimuth sectors
-  double asphericity = 0;  // Eq. 31 (gyration), 0 for a sphere
+  double cup_depth = 0;           // deepest concave point below the rim, / height along the cup axis (0 if no cup)
+  double cup_opening = 0;         // widest concave point from the axis, / widest point of the cell
+  double crenation = 0;           // (max − min)/mean of the outline radius over 24 azimuth sectors
+  double asphericity = 0;         // Eq. 31 (gyration), 0 for a sphere
   double reduced_volume = 0;
   double h_max = 0, h_min = 0;  // extreme dimensionless vertex mean curvatures (before smoothing)
   double roughness = 0;         // median |h − its 1-ring average|: vertex-scale crumpling

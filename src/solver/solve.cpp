@@ -1,10 +1,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "solver/target_staging.h"
 #include "solver/ipopt_solver.h"
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
+#include "solver/target_staging.h"
 #include "solver/verlet.h"
 
 namespace rbc::solver {
@@ -38,13 +38,12 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
         const long direct = mon.evaluations();
         std::string staged;
         const std::vector<double> s = approach_targets(continued, x0, o, retry, progress, mon, staged);
-        note = "direct start stopped (line_search after " + std::to_string(direct) +
-               " evaluations, counted); " + staged;
+        note =
+            "direct start stopped (line_search after " + std::to_string(direct) + " evaluations, counted); " + staged;
         r = lbfgs(model, s, o, mon);
       }
     }
-  }
-  else if (o.method == "nlopt")
+  } else if (o.method == "nlopt")
     r = nlopt_lbfgs(model, start, o, mon);
   else if (o.method == "verlet")
     r = verlet(model, start, o, mon);

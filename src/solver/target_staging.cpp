@@ -52,7 +52,9 @@ int stages_between(double a, double b, double step) {
   return scale > 0 ? static_cast<int>(std::ceil(std::abs(b - a) / ((step - 1) * scale) - 1e-9)) : 0;
 }
 
-double between(double a, double b, double t) { return a > 0 && b > 0 ? a * std::pow(b / a, t) : a + (b - a) * t; }
+double between(double a, double b, double t) {
+  return a > 0 && b > 0 ? a * std::pow(b / a, t) : a + (b - a) * t;
+}
 
 bool active(const energy::Model& model, energy::Property p) {
   return model.params().form_of(p) != energy::TermForm::Off;
