@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "config/toml_file.h"
 #include "util/error.h"
 #include "util/version.h"
 
@@ -521,12 +522,7 @@ Scene read_table(toml::table& t, Context& c) {
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(located(path, static_cast<long>(e.source().begin.line), std::string(e.description())));
-  }
+  toml::table t = parse_toml_file(path);
   Context c;
   c.file = path;
   for (const auto& kv : overrides) apply_override(t, kv, c);

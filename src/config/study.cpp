@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "config/scene.h"
+#include "config/toml_file.h"
 #include "util/error.h"
 
 namespace rbc::config {
@@ -87,12 +88,7 @@ std::vector<std::string> set_arguments(const Overrides& o) {
 }
 
 Study load_study(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(located(path, static_cast<long>(e.source().begin.line), std::string(e.description())));
-  }
+  toml::table t = parse_toml_file(path);
   Study s;
   s.source = path;
   static const std::set<std::string> known = {"name",       "scene", "out",  "jobs", "plot",
