@@ -28,26 +28,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json read_summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;  // a foreign or damaged file: the case is run again
-  }
-}
-
 bool finished(const nlohmann::json& s) {
   return s.is_object() && s.value("stop_reason", "") != "interrupted";
 }
 
 // The evaluation budget a case asks for now ("" if it keeps the scene's).
 std::string budget_of(const config::StudyCase& c) {
-  std::string b;
-  for (const auto& [k, v] : c.set)
-    if (k == "solver.max_evaluations") b = v;
-  return b;
+  return config::override_value(c.set, "solver.max_evaluations");
 }
 
 // A case that ran out of evaluations and whose study now allows more: it continues from its
@@ -60,7 +47,7 @@ bool budget_raised(const nlohmann::json& s, const config::StudyCase& c, const fs
 
 // A run that stopped before its end (interrupted, or killed) and can continue from its checkpoint.
 bool resumable(const fs::path& dir) {
-  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") && !finished(read_summary(dir));
+  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") && !finished(read_summary(dir.string()));
 }
 
 std::string last_line(const fs::path& file) {
@@ -130,7 +117,7 @@ int sweep(const SweepArgs& a) {
   std::size_t skipped = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const fs::path cdir = cases / st.cases[i].name;
-    const nlohmann::json s = read_summary(cdir);
+    const nlohmann::json s = read_summary(cdir.string());
     if (finished(s) && !budget_raised(s, st.cases[i], cdir))
       out[i].state = "done", out[i].note = "from an earlier sweep", ++skipped;
   }
@@ -160,7 +147,7 @@ int sweep(const SweepArgs& a) {
       if (resumable(cdir)) {
         args.insert(args.end(), {"--resume", cdir.string()});
         out[i].note = "resumed";
-      } else if (budget_raised(read_summary(cdir), c, cdir)) {
+      } else if (budget_raised(read_summary(cdir.string()), c, cdir)) {
         args.insert(args.end(), {"--resume", cdir.string(), "--set", "solver.max_evaluations=" + budget_of(c)});
         out[i].note = "resumed with a larger budget";
       } else {
@@ -200,7 +187,7 @@ int sweep(const SweepArgs& a) {
     const fs::path cdir = cases / st.cases[i].name;
     CaseOutcome& o = out[i];
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    const nlohmann::json s = read_summary(cdir);
+    const nlohmann::json s = read_summary(cdir.string());
     if (finished(s)) {
       o.state = "done";
     } else if (o.exit_code == kInterrupted || (s.is_object() && resumable(cdir))) {
@@ -229,7 +216,7 @@ int sweep(const SweepArgs& a) {
 
   int not_converged = 0, failed = 0, left = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const nlohmann::json s = read_summary(cases / st.cases[i].name);
+    const nlohmann::json s = read_summary((cases / st.cases[i].name).string());
     if (out[i].state == "done" && !s.value("converged", false)) ++not_converged;
     if (out[i].state == "failed" || out[i].state == "skipped") ++failed;
     if (out[i].state == "interrupted") ++left;

@@ -44,14 +44,23 @@ std::string number(const nlohmann::json& j) {
 }
 
 std::string value_of(const config::StudyCase& c, const std::string& key) {
-  std::string v = "NA";
-  for (const auto& [k, val] : c.set)
-    if (k == key) v = val;  // the last one wins, as with --set
+  std::string v = config::override_value(c.set, key);
+  if (v.empty()) return "NA";
   if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'')) v = v.substr(1, v.size() - 2);
   return csv_field(v);
 }
 
 }  // namespace
+
+nlohmann::json read_summary(const std::string& run_dir) {
+  std::ifstream in(fs::path(run_dir) / "summary.json");
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
 
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,
                    const std::vector<CaseOutcome>& outcomes) {
@@ -73,14 +82,7 @@ void write_results(const std::string& path, const config::Study& study, const st
     const config::StudyCase& c = study.cases[i];
     const CaseOutcome& o = outcomes[i];
     const fs::path dir = fs::path(cases_dir) / c.name;
-    nlohmann::json s;
-    if (std::ifstream in(dir / "summary.json"); in) {
-      try {
-        s = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception&) {
-        s = nullptr;
-      }
-    }
+    const nlohmann::json s = read_summary(dir.string());
     auto at = [&](const std::string& a, const std::string& b = "") -> nlohmann::json {
       if (!s.is_object() || !s.contains(a)) return nullptr;
       if (b.empty()) return s[a];

@@ -1,6 +1,7 @@
 #pragma once
 // results.csv of a sweep: one row per case, from its run folder (summary.json, final.ply), so the
 // table can always be rebuilt from what is on disk.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ struct CaseOutcome {
   int exit_code = -1;             // of its last process (−1: not run by this sweep)
   std::string note;               // why it failed or was skipped
 };
+
+/// A run folder's summary.json, or null if it is missing or damaged (the case then runs again).
+nlohmann::json read_summary(const std::string& run_dir);
 
 /// Writes `path` atomically: inputs, status, cost, every measure, energy per term, shape class.
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,

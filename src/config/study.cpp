@@ -81,6 +81,13 @@ bool safe_name(const std::string& s) {
 
 }  // namespace
 
+std::string override_value(const Overrides& o, const std::string& key) {
+  std::string v;
+  for (const auto& [k, val] : o)
+    if (k == key) v = val;
+  return v;
+}
+
 std::vector<std::string> set_arguments(const Overrides& o) {
   std::vector<std::string> out;
   for (const auto& [k, v] : o) out.push_back(k + "=" + v);

@@ -32,6 +32,9 @@ struct Study {
 /// Reads and validates a study file. Throws InputError "file:line: key: what".
 Study load_study(const std::string& path);
 
+/// The value `key` is given in `o` (the last one wins, as with --set); empty if it is not set.
+std::string override_value(const Overrides& o, const std::string& key);
+
 /// The `--set` strings of a case ("key=value").
 std::vector<std::string> set_arguments(const Overrides& o);
 

@@ -21,11 +21,17 @@ struct Region {
   double peak = 0;                     // most extreme h
 };
 
-// Connected components (through mesh edges) of the vertices where `in` holds.
-std::vector<Region> regions(const mesh::TriMesh& m, const std::vector<char>& in) {
-  const int nv = m.num_vertices();
-  std::vector<std::vector<int>> adj(nv);
+using Adjacency = std::vector<std::vector<int>>;
+
+Adjacency adjacency(const mesh::TriMesh& m) {
+  Adjacency adj(m.num_vertices());
   for (const mesh::Edge& e : m.edges()) adj[e.v1].push_back(e.v2), adj[e.v2].push_back(e.v1);
+  return adj;
+}
+
+// Connected components (through mesh edges) of the vertices where `in` holds.
+std::vector<Region> regions(const Adjacency& adj, const std::vector<char>& in) {
+  const int nv = static_cast<int>(adj.size());
   std::vector<int> label(nv, -1);
   std::vector<Region> out;
   for (int s = 0; s < nv; ++s) {
@@ -98,10 +104,12 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
     }
   };
 
+  const Adjacency adj = adjacency(m);
+
   // Spicules: separated, small regions of high positive curvature with a sharp tip.
   std::vector<char> high(nv);
   for (int v = 0; v < nv; ++v) high[v] = h[v] > kSpiculeRegion;
-  for (Region& r : regions(m, high)) {
+  for (Region& r : regions(adj, high)) {
     fill(r, true);
     // Compact too: a sharp rim is a ring of high curvature, not a spicule.
     Vector3d mid = Vector3d::Zero();
@@ -116,7 +124,7 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   std::vector<char> low(nv);
   for (int v = 0; v < nv; ++v) low[v] = h[v] < kConcave;
   std::vector<Region> concave;
-  for (Region& r : regions(m, low)) {
+  for (Region& r : regions(adj, low)) {
     fill(r, false);
     if (r.area >= kConcaveArea * A) concave.push_back(std::move(r));
   }

@@ -10,6 +10,7 @@ add_executable(fuzz_toml fuzz_scene.cpp ${PROJECT_SOURCE_DIR}/src/config/scene.c
 target_link_libraries(fuzz_toml PRIVATE rbc_core tomlplusplus::tomlplusplus)
 target_link_options(fuzz_toml PRIVATE -fsanitize=fuzzer)
 # The study reader (sweeps), which validates every case with the scene reader.
-add_executable(fuzz_study fuzz_study.cpp ${PROJECT_SOURCE_DIR}/src/config/study.cpp ${PROJECT_SOURCE_DIR}/src/config/scene.cpp)
+add_executable(fuzz_study fuzz_scene.cpp ${PROJECT_SOURCE_DIR}/src/config/study.cpp ${PROJECT_SOURCE_DIR}/src/config/scene.cpp)
+target_compile_definitions(fuzz_study PRIVATE RBC_FUZZ_STUDY)
 target_link_libraries(fuzz_study PRIVATE rbc_core tomlplusplus::tomlplusplus)
 target_link_options(fuzz_study PRIVATE -fsanitize=fuzzer)
