@@ -5,13 +5,14 @@ add_library(rbc_core STATIC
   mesh/mesh_io.cpp
   util/atomic_file.cpp
   geometry/geometry.cpp
-  geometry/measures.cpp
+  geometry/totals.cpp
   geometry/hessians.cpp
-  geometry/shape_class.cpp
+  analysis/shape_measures.cpp
+  analysis/shape_class.cpp
   energy/barrier_integral.cpp
   energy/law.cpp
   energy/parameters.cpp
-  energy/term.cpp
+  energy/registry.cpp
   energy/model.cpp
   energy/gradient_check.cpp
 )
@@ -43,6 +44,6 @@ target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/verlet.cpp
+add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/verlet.cpp
             solver/nlopt_lbfgs.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)

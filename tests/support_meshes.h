@@ -17,8 +17,16 @@ struct PerturbedSfs {
 
 inline energy::ModelParams all_terms(energy::TermForm form, int n = 2) {
   energy::ModelParams p;
-  p.form.fill(form);
+  energy::set_form(p, form);
   p.n = n;
+  return p;
+}
+
+/// Every term off but one, with the given law.
+inline energy::ModelParams only(energy::Property prop, energy::LawKind law) {
+  energy::ModelParams p;
+  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
+  p.set_law(prop, law);
   return p;
 }
 

@@ -42,7 +42,7 @@ TEST(Config, DefaultsAreTheTableIIIBoldValues) {
   EXPECT_EQ(s.model.n, 2);
   EXPECT_EQ(s.model.V0, 93.48);
   EXPECT_EQ(s.model.dA0_prime, 0.259);
-  for (auto f : s.model.form) EXPECT_EQ(f, energy::TermForm::Nonlinear);
+  for (auto law : s.model.law) EXPECT_EQ(law, energy::LawKind::Barrier);
 }
 
 TEST(Config, DiscocyteSceneIsThePaperDefaultSet) {
@@ -67,9 +67,9 @@ TEST(Config, SIUnitsAreConvertedAndRecorded) {
 TEST(Config, OverridesApplyOnTopAndAreNamedInErrors) {
   const std::string p = write_scene("ov", "[mesh]\nlevel = 3\n");
   const auto s = config::load_scene(p, {"mesh.level=5", "model.bending_scale=pi", "terms.diad=off"});
-  EXPECT_EQ(s.mesh.level, 5);
+  EXPECT_EQ(s.mesh.shape.level, 5);
   EXPECT_EQ(s.model.bending_scale, energy::BendingScale::Pi);
-  EXPECT_EQ(s.model.form_of(energy::Property::Diad), energy::TermForm::Off);
+  EXPECT_EQ(s.model.law_of(energy::Property::Diad), energy::LawKind::Off);
   EXPECT_NE(refusal("", {"moduli.kb=-1"}).find("--set moduli.kb: key 'moduli.kb'"), std::string::npos);
 }
 

@@ -72,8 +72,7 @@ TEST(Homogeneity, AreaVolumeAndAreaDifferences) {
 
 TEST(Homogeneity, ClassicBendingIsScaleInvariant) {
   test::PerturbedSfs m(3, 0.01);
-  auto p = test::all_terms(TermForm::Off);
-  p.form[static_cast<int>(energy::Property::Bending)] = TermForm::Classic;
+  auto p = test::only(energy::Property::Bending, energy::LawKind::Quadratic);
   energy::Model model(m.sfs.mesh, m.sfs.x, p, true);
   std::vector<double> g(m.x.size());
   const double e = model.evaluate(m.x, g).total;

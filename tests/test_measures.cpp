@@ -3,17 +3,17 @@
 
 #include <cmath>
 
-#include "geometry/measures.h"
+#include "analysis/shape_measures.h"
 #include "mesh/shapes.h"
 
 using namespace rbc;
 
 namespace {
 
-geometry::ShapeMeasures measure(const mesh::Surface& s) {
+analysis::ShapeMeasures measure(const mesh::Surface& s) {
   geometry::Geometry g(s.mesh);
   g.update(s.x, geometry::kAngles | geometry::kVolume);
-  return geometry::measure_shape(g, 0.002, 0);
+  return analysis::measure_shape(g, 0.002, 0);
 }
 
 TEST(Measures, SphereIsRoundAndHasReducedVolumeOne) {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "geometry/measures.h"
+#include "analysis/shape_measures.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/shapes.h"
 #include "util/error.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <functional>
 
-#include "geometry/shape_class.h"
+#include "analysis/shape_class.h"
 #include "mesh/shapes.h"
 
 using namespace rbc;
@@ -50,8 +50,8 @@ mesh::Surface bumpy_sphere(int level, int n, double height, double width) {
   });
 }
 
-geometry::ShapeClass classify(const mesh::Surface& s) {
-  return geometry::classify_shape(s.mesh, s.x);
+analysis::ShapeClass classify(const mesh::Surface& s) {
+  return analysis::classify_shape(s.mesh, s.x);
 }
 
 TEST(ShapeClass, BiconcaveDiscIsADiscocyte) {
@@ -87,7 +87,7 @@ TEST(ShapeClass, SpiculatedSphereIsAnEchinocyteWithItsSpiculesCounted) {
     EXPECT_EQ(c.family, "echinocyte") << n << " spicules";
     EXPECT_EQ(c.spicules, n);
     EXPECT_EQ(c.subclass, "E IV");  // a near-spherical body
-    EXPECT_LT(c.roughness, geometry::kRough);
+    EXPECT_LT(c.roughness, analysis::kRough);
   }
 }
 
@@ -116,7 +116,7 @@ TEST(ShapeClass, VertexScaleNoiseIsCrumplingNotSpicules) {
   mesh::perturb(s.x, 0.08, 7);  // about a third of an edge, at every vertex
   const auto c = classify(s);
   EXPECT_EQ(c.subclass, "crumpled");
-  EXPECT_GT(c.roughness, geometry::kRough);
+  EXPECT_GT(c.roughness, analysis::kRough);
 }
 
 }  // namespace

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "analysis/shape_measures.h"
 #include "config/scene.h"
 #include "config/scene_mesh.h"
-#include "geometry/measures.h"
 #include "mesh/shapes.h"
 #include "solver/preconditioner.h"
 #include "solver/solver.h"
@@ -16,33 +16,28 @@ namespace {
 
 struct Solved {
   solver::Result r;
-  geometry::ShapeMeasures m;
+  analysis::ShapeMeasures m;
 };
 
-Solved solve(const std::vector<std::string>& overrides, const std::string& method) {
+Solved solve(const std::vector<std::string>& overrides, solver::Method method) {
   const auto s = config::default_scene(overrides);
   static std::vector<std::unique_ptr<config::SceneMeshes>> keep;  // the model refers to the mesh
   keep.push_back(std::make_unique<config::SceneMeshes>(config::build_meshes(s)));
   const auto& m = *keep.back();
   energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
-  solver::Options o;
+  solver::Options o = s.solver;  // the scene's options, as `rbcshape run` uses them
   o.method = method;
-  o.gtol = s.solver.gtol;
-  o.preconditioner = s.solver.preconditioner;
-  o.max_evaluations = s.solver.max_evaluations;
-  o.target_stages = s.solver.target_stages;
-  o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping;
-  Solved out{solver::solve(model, m.start, o, nullptr), {}};
+  Solved out{solver::solve(model, m.start, o), {}};
   geometry::Geometry g(m.reference.mesh);
   g.update(out.r.x, geometry::kAngles | geometry::kVolume);
-  out.m = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  out.m = analysis::measure_shape(g, s.model.D0, s.model.diad_smoothing);
   return out;
 }
 
 const std::vector<std::string> kSmallDiscocyte = {"mesh.level=3"};
 
 TEST(Solvers, PreconditionedLbfgsFindsTheSymmetricBiconcaveDiscocyte) {
-  const Solved s = solve(kSmallDiscocyte, "lbfgs");
+  const Solved s = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   EXPECT_TRUE(s.r.converged) << s.r.stop_reason;
   EXPECT_LE(s.r.gnorm_inf, 3e-4);
   EXPECT_LT(s.r.evaluations, 300);
@@ -60,8 +55,9 @@ TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
   const auto s = config::default_scene(kSmallDiscocyte);
   const auto m = config::build_meshes(s);
   energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  solver::Problem problem(model, m.start);
   for (auto kind : {solver::PreconditionerKind::Vertex, solver::PreconditionerKind::Full}) {
-    solver::Preconditioner P(model, 1.0, kind);
+    solver::Preconditioner P(problem, 1.0, kind);
     ASSERT_TRUE(P.rebuild(m.start));
     std::vector<double> a(model.dimension()), b(model.dimension()), pa, pb;
     for (std::size_t i = 0; i < a.size(); ++i) a[i] = std::sin(1.3 * i), b[i] = std::cos(0.7 * i);
@@ -75,16 +71,16 @@ TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
 }
 
 TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {
-  const Solved s = solve(kSmallDiscocyte, "lbfgs");
+  const Solved s = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   ASSERT_GT(s.r.history.size(), 10u);
   for (std::size_t i = 1; i < s.r.history.size(); ++i)
     EXPECT_LE(s.r.history[i].energy, s.r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
 }
 
 TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
-  const Solved a = solve(kSmallDiscocyte, "lbfgs");
+  const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   // Ipopt holds A = A0 and V = V0 exactly: a slightly different equilibrium, same ADE state.
-  const Solved b = solve(kSmallDiscocyte, "nlopt");
+  const Solved b = solve(kSmallDiscocyte, solver::Method::Nlopt);
   EXPECT_TRUE(b.r.converged) << b.r.stop_reason << " " << b.r.message;
   for (auto [x, y] : {std::pair{a.m.area, b.m.area},
                       {a.m.volume, b.m.volume},
@@ -92,7 +88,7 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
                       {a.m.delta_a_prime, b.m.delta_a_prime}})
     EXPECT_NEAR(y / x, 1, 1e-3);
   EXPECT_NEAR(b.m.diameter / a.m.diameter, 1, 2e-3);
-  const Solved c = solve(kSmallDiscocyte, "ipopt");
+  const Solved c = solve(kSmallDiscocyte, solver::Method::Ipopt);
   EXPECT_TRUE(c.r.converged) << c.r.stop_reason << " " << c.r.message;
   EXPECT_NEAR(c.m.area, 140, 1e-7);
   EXPECT_NEAR(c.m.volume, 93.48, 1e-7);
@@ -105,8 +101,8 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
   // The paper's dynamics (m = 1, μ = 49.14, Δt = 2e-3) on the level-3 mesh. With coefficients
   // not matched to the mesh (model.element_sizes = "given") a spring is pinned at its barrier
   // instead (cli.verlet_stuck_at_limit).
-  const Solved a = solve(kSmallDiscocyte, "lbfgs");
-  const Solved v = solve({"mesh.level=3", "solver.max_evaluations=100000"}, "verlet");
+  const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
+  const Solved v = solve({"mesh.level=3", "solver.max_evaluations=100000"}, solver::Method::Verlet);
   EXPECT_TRUE(v.r.converged) << v.r.stop_reason << " " << v.r.message;
   // Nearly degenerate minima (MINIMISER_PROBE §5): observables, not energies, must agree.
   for (auto [x, y] : {std::pair{a.m.area, v.m.area},
@@ -122,8 +118,8 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
 TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   // A start far from the stress-free reference approaches its targets in stages (solver/target_staging.h); without
   // them the exact sphere buckles along the wrong axis and stalls in a sheared disc.
-  const Solved a = solve(kSmallDiscocyte, "lbfgs");
-  const Solved s = solve({"mesh.level=3", "start.shape=sphere"}, "lbfgs");
+  const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
+  const Solved s = solve({"mesh.level=3", "start.shape=sphere"}, solver::Method::Lbfgs);
   EXPECT_TRUE(s.r.converged) << s.r.stop_reason << " " << s.r.message;
   EXPECT_NE(s.r.message.find("stages"), std::string::npos) << s.r.message;
   EXPECT_NEAR(s.r.energy / a.r.energy, 1, 3e-3);
@@ -131,7 +127,7 @@ TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   EXPECT_GT(s.m.dimple_top, 0.3);
   EXPECT_GT(s.m.dimple_bottom, 0.3);
   EXPECT_LT(s.m.mirror_asymmetry, 0.02);
-  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0"}, "lbfgs");
+  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0"}, solver::Method::Lbfgs);
   EXPECT_FALSE(off.r.converged);  // the trap the stages avoid; if this ever converges, revisit the rule
 }
 
@@ -143,14 +139,14 @@ const std::vector<std::string> kVesicle08 = {"mesh.source=sphere",       "mesh.l
                                              "start.perturb=0.002"};
 
 TEST(Solvers, AllFourAgreeOnASphereDeflatedToVPointEight) {
-  const Solved a = solve(kVesicle08, "lbfgs"), b = solve(kVesicle08, "nlopt");
+  const Solved a = solve(kVesicle08, solver::Method::Lbfgs), b = solve(kVesicle08, solver::Method::Nlopt);
   EXPECT_TRUE(a.r.converged) << a.r.stop_reason;
   EXPECT_TRUE(b.r.converged) << b.r.stop_reason;
   EXPECT_NEAR(a.m.reduced_volume, 0.8, 0.01);
   EXPECT_NEAR(b.r.energy / a.r.energy, 1, 1e-5);
   EXPECT_NEAR(b.m.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-3);
   // Ipopt holds A and V exactly (with the constraints' own curvature in its Hessian).
-  const Solved c = solve(kVesicle08, "ipopt");
+  const Solved c = solve(kVesicle08, solver::Method::Ipopt);
   EXPECT_TRUE(c.r.converged) << c.r.stop_reason << " " << c.r.message;
   EXPECT_NEAR(c.m.area, 140, 1e-7);
   EXPECT_NEAR(c.m.volume, 124.61, 1e-7);
@@ -166,13 +162,13 @@ TEST(Solvers, AllFourAgreeOnASphereDeflatedToVPointEight) {
   std::vector<double> x = a.r.x;
   mesh::perturb(x, 0.005, 9);
   solver::Options o;
-  o.method = "verlet";
+  o.method = solver::Method::Verlet;
   o.max_evaluations = 60000;
-  const solver::Result r = solver::solve(model, x, o, nullptr);
+  const solver::Result r = solver::solve(model, x, o);
   EXPECT_TRUE(r.converged) << r.stop_reason << " " << r.message;
   geometry::Geometry g(m.reference.mesh);
   g.update(r.x, geometry::kAngles | geometry::kVolume);
-  const auto v = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  const auto v = analysis::measure_shape(g, s.model.D0, s.model.diad_smoothing);
   EXPECT_NEAR(v.volume / a.m.volume, 1, 1e-3);
   EXPECT_NEAR(v.delta_a_prime / a.m.delta_a_prime, 1, 2e-3);
   EXPECT_NEAR(v.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-2);

@@ -13,8 +13,8 @@
 
 #include <cmath>
 
+#include "analysis/shape_measures.h"
 #include "energy/model.h"
-#include "geometry/measures.h"
 #include "mesh/shapes.h"
 
 using namespace rbc;
@@ -30,13 +30,13 @@ Errors sphere_errors(int level, double R) {
   geometry::Geometry g(s.mesh);
   g.update(s.x, geometry::kAngles | geometry::kVolume);
   energy::ModelParams p;
-  p.form.fill(energy::TermForm::Off);
-  p.form[static_cast<int>(energy::Property::Bending)] = energy::TermForm::Classic;
+  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
+  p.set_law(energy::Property::Bending, energy::LawKind::Quadratic);
   energy::Model model(s.mesh, s.x, p, false);
   const double D0 = 0.002;
   return {g.total_area() / (4 * M_PI * R * R) - 1, g.volume() / (4 * M_PI * R * R * R / 3) - 1,
           g.delta_a(D0) / (8 * M_PI * R * D0) - 1, model.evaluate(s.x).total / (8 * M_PI * p.kb) - 1,
-          geometry::measure_shape(g, D0, 0).mean_curvature * R / 2 - 1};
+          analysis::measure_shape(g, D0, 0).mean_curvature * R / 2 - 1};
 }
 
 TEST(Sphere, MeasuresConvergeAtSecondOrderAndBendingSettlesWithinTwoPercent) {

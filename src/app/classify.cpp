@@ -1,21 +1,21 @@
 // `rbcshape classify MESH`: the shape class of a final mesh, with the numbers behind the call.
 #include <cstdio>
 
+#include "analysis/shape_class.h"
 #include "app/commands.h"
 #include "app/run_output.h"
-#include "geometry/shape_class.h"
 #include "mesh/mesh_io.h"
 
 namespace rbc::app {
 
 int classify(const std::string& mesh_file, bool json) {
   const mesh::Surface s = mesh::read_mesh(mesh_file);
-  const geometry::ShapeClass c = geometry::classify_shape(s.mesh, s.x);
+  const analysis::ShapeClass c = analysis::classify_shape(s.mesh, s.x);
   if (json) {
     std::printf("%s\n", shape_json(c).dump(2).c_str());
     return kOk;
   }
-  std::printf("%s: %s\n", mesh_file.c_str(), geometry::describe(c).c_str());
+  std::printf("%s: %s\n", mesh_file.c_str(), analysis::describe(c).c_str());
   std::printf("  spicules %d, concave regions %d%s, cup depth %.3f, cup opening %.3f, crenation %.3f\n", c.spicules,
               c.concave_regions, c.opposite_dimples ? " (two, facing opposite ways)" : "", c.cup_depth, c.cup_opening,
               c.crenation);

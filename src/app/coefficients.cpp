@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/scene_input.h"
+#include "energy/registry.h"
+#include "util/units.h"
 
 namespace rbc::app {
 
@@ -10,7 +12,7 @@ int coefficients(const SceneArgs& a) {
   config::Scene s = load(a);
   if (s.model.element_sizes == energy::ElementSizes::Mesh)  // the scene's mesh fixes l0, a0
     s.model = energy::with_element_sizes(s.model, config::build_meshes(s, a.mesh).reference.mesh.num_faces());
-  constexpr double kEpsJ = 4.142e-21;  // ε in J: Table II is printed in J
+  constexpr double kEpsJ = units::kEnergy;  // Table II is printed in J
   nlohmann::json rows = nlohmann::json::array();
   if (!a.json) {
     std::printf("Nonlinear coefficients k̂ = K / r^n, r = 1 + 1/((-δL) δU)   (Eqs. 20, 27, 28)\n");
@@ -19,11 +21,12 @@ int coefficients(const SceneArgs& a) {
     std::printf("%-11s %13s %13s %13s %10s %13s %13s %13s %13s\n", "property", "K [J]", "δL", "δU", "r", "k̂ n=1 [J]",
                 "k̂ n=2 [J]", "k̂ n=3 [J]", "k̂ model [ε]");
   }
-  for (energy::Property p : energy::kAllProperties) {
+  for (const energy::PropertyInfo& i : energy::properties()) {
+    const energy::Property p = i.property;
     const energy::Coefficient c = energy::coefficient(s.model, p);
     const double used = energy::nonlinear_khat(s.model, p);
     if (a.json) {
-      rows.push_back({{"property", energy::property_key(p)},
+      rows.push_back({{"property", i.key},
                       {"K_J", c.K * kEpsJ},
                       {"K_eps", c.K},
                       {"lower", c.lower},
@@ -32,9 +35,9 @@ int coefficients(const SceneArgs& a) {
                       {"khat_J", {c.khat(1) * kEpsJ, c.khat(2) * kEpsJ, c.khat(3) * kEpsJ}},
                       {"khat_model_eps", used}});
     } else {
-      std::printf("%-11s %13.5e %13.5e %13.5e %10.5f %13.5e %13.5e %13.5e %13.5e\n",
-                  std::string(energy::property_key(p)).c_str(), c.K * kEpsJ, c.lower, c.upper, c.ratio(),
-                  c.khat(1) * kEpsJ, c.khat(2) * kEpsJ, c.khat(3) * kEpsJ, used);
+      std::printf("%-11s %13.5e %13.5e %13.5e %10.5f %13.5e %13.5e %13.5e %13.5e\n", std::string(i.key).c_str(),
+                  c.K * kEpsJ, c.lower, c.upper, c.ratio(), c.khat(1) * kEpsJ, c.khat(2) * kEpsJ, c.khat(3) * kEpsJ,
+                  used);
     }
   }
   if (a.json) {

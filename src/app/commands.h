@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mesh/shapes.h"
+
 namespace rbc::app {
 
 /// Exit codes shared by every command (documented in README).
@@ -50,10 +52,8 @@ int classify(const std::string& mesh_file, bool json);
 struct MeshArgs {
   std::string action;  // generate | remesh | check | convert
   std::string input, output;
-  std::string shape = "sfs";
-  int level = 4;
-  double area = 140, reduced_volume = 0.94, radius = 3.3377906;
-  std::vector<double> axes{3.822692, 3.822692, 2.392029};
+  mesh::Shape shape = mesh::Shape::Sfs;
+  mesh::ShapeParams params;
   int vertices = 0;
   double edge_length = 0;
   int iterations = 5;

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "analysis/shape_measures.h"
 #include "app/scene_input.h"
 #include "energy/model.h"
-#include "geometry/measures.h"
 #include "util/version.h"
 
 namespace rbc::app {
@@ -21,14 +21,15 @@ int energy(const SceneArgs& a, bool continued) {
   g2 = std::sqrt(g2);
   geometry::Geometry geo(model.mesh());
   geo.update(m.start, geometry::kAngles | geometry::kVolume);
-  const geometry::ShapeMeasures sm = geometry::measure_shape(geo, s.model.D0, s.model.diad_smoothing);
+  const analysis::ShapeMeasures sm = analysis::measure_shape(geo, s.model.D0, s.model.diad_smoothing);
 
   nlohmann::json terms = nlohmann::json::array();
   for (std::size_t i = 0; i < model.terms().size(); ++i) {
     const auto& t = *model.terms()[i];
     const energy::LimitUsage u = t.limit_usage(geo);
     terms.push_back({{"term", t.name()},
-                     {"form", t.form() == energy::TermForm::Classic ? "classic" : "nonlinear"},
+                     {"form", t.law() == energy::LawKind::Barrier ? "nonlinear" : "classic"},
+                     {"law", energy::law_key(t.law())},
                      {"energy", std::isfinite(e.per_term[i]) ? nlohmann::json(e.per_term[i]) : nlohmann::json("inf")},
                      {"limit_fraction", u.fraction},
                      {"limit_element", u.element}});

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/shape_measures.h"
 #include "app/commands.h"
-#include "geometry/measures.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/error.h"
@@ -39,7 +39,7 @@ bool report(const mesh::Surface& s) {
     }
   }
   const int crossings = mesh::count_self_intersections(s.mesh, s.x);
-  const geometry::ShapeMeasures m = geometry::measure_shape(g, 0.002, 0);
+  const analysis::ShapeMeasures m = analysis::measure_shape(g, 0.002, 0);
   std::printf("vertices %d, faces %d, edges %d, Euler characteristic %d (genus %d)\n", s.mesh.num_vertices(),
               s.mesh.num_faces(), s.mesh.num_edges(), s.mesh.euler_characteristic(),
               (2 - s.mesh.euler_characteristic()) / 2);
@@ -57,9 +57,7 @@ bool report(const mesh::Surface& s) {
 
 int mesh(const MeshArgs& a) {
   if (a.action == "generate") {
-    mesh::Surface s = a.shape == "sphere"      ? mesh::ellipsoid(a.level, a.radius, a.radius, a.radius)
-                      : a.shape == "ellipsoid" ? mesh::ellipsoid(a.level, a.axes.at(0), a.axes.at(1), a.axes.at(2))
-                                               : mesh::stress_free_spheroid(a.level, a.area, a.reduced_volume);
+    const mesh::Surface s = mesh::generate(a.shape, a.params);
     write_any(a.output, s);
     std::printf("wrote %s (%d vertices)\n", a.output.c_str(), s.mesh.num_vertices());
     return kOk;

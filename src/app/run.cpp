@@ -19,21 +19,11 @@
 namespace rbc::app {
 namespace {
 
-solver::Options options_for(const config::Scene& s, const std::string& method) {
-  solver::Options o;
-  o.method = method.empty() ? s.solver.method : method;
-  o.gtol = s.solver.gtol;
-  o.max_evaluations = s.solver.max_evaluations;
-  o.memory = s.solver.memory;
-  o.precondition_every = s.solver.precondition_every;
-  o.preconditioner = s.solver.preconditioner;
-  o.constrain_delta_a = s.solver.constrain_delta_a;
-  o.ipopt_warm_start = s.solver.ipopt_warm_start;
-  o.target_stages = s.solver.target_stages;
-  o.dt = s.solver.dt, o.mass = s.solver.mass, o.damping = s.solver.damping, o.t_max = s.solver.t_max;
-  o.record_every = o.method == "verlet" ? 100 : 1;
-  o.checkpoint_every = s.solver.checkpoint_every;
-  return o;
+// A solver named on the command line (CLI11 has checked it is one of the names).
+solver::Method parse_method(const std::string& name) {
+  for (const auto& [word, m] : solver::kMethodNames)
+    if (word == name) return m;
+  throw InputError("--solver " + name + ": unknown solver");
 }
 
 // One status line on stderr, rewritten in place on a terminal; every row with --verbose.
@@ -108,21 +98,22 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
     scene_args.scene = a.resume + "/config.toml";
   }
   ex.scene = load(scene_args);
-  if (!method.empty()) ex.scene.solver.method = method;
-  solver::Options o = options_for(ex.scene, method);
+  if (!method.empty()) ex.scene.solver.method = parse_method(method);
+  const solver::Options& o = ex.scene.solver;
+  solver::Hooks hooks;
   ex.meshes = std::make_unique<config::SceneMeshes>(build_meshes(ex.scene, a.scene.mesh));
   const int vertices = ex.meshes->reference.mesh.num_vertices();
   solver::Checkpoint resumed;
   if (!a.resume.empty()) {
     resumed = read_checkpoint(a.resume + "/checkpoint.bin", vertices);
-    if (resumed.method != o.method)
+    if (resumed.method != solver::method_name(o.method))
       throw InputError(a.resume + "/checkpoint.bin: written by solver '" + resumed.method + "', the config names '" +
-                       o.method + "'");
-    o.resume = &resumed;
+                       std::string(solver::method_name(o.method)) + "'");
+    hooks.resume = &resumed;
     ex.earlier_history = history_rows(a.resume + "/history.csv");
   }
   std::filesystem::create_directories(dir);
-  o.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
+  hooks.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
     write_checkpoint(path, c, vertices);
   };
   const auto& ref = ex.meshes->reference;
@@ -139,14 +130,16 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   ex.model = std::make_unique<energy::Model>(ref.mesh, ref.x, ex.scene.model, /*continued=*/true);
   install_interrupt_handlers();
   ProgressLine progress(a.quiet, a.verbose);
-  ex.result = solver::solve(*ex.model, ex.meshes->start, o, std::ref(progress));
+  hooks.progress = std::ref(progress);
+  ex.result = solver::solve(*ex.model, ex.meshes->start, o, hooks);
   return ex;
 }
 
 void print_outcome(const solver::Result& r, const std::string& dir) {
   std::fprintf(stderr, "%s: %s (%s) after %ld iterations, %ld evaluations, %.2f s; |g|∞ = %.3e ε/µm%s%s\n",
-               r.method.c_str(), r.converged ? "converged" : "NOT CONVERGED", r.stop_reason.c_str(), r.iterations,
-               r.evaluations, r.wall_time, r.gnorm_inf, r.message.empty() ? "" : "; ", r.message.c_str());
+               std::string(solver::method_name(r.method)).c_str(), r.converged ? "converged" : "NOT CONVERGED",
+               r.stop_reason.c_str(), r.iterations, r.evaluations, r.wall_time, r.gnorm_inf,
+               r.message.empty() ? "" : "; ", r.message.c_str());
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "analysis/shape_measures.h"
 #include "app/commands.h"
-#include "geometry/measures.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
@@ -58,7 +58,7 @@ std::string history_csv(const energy::Model& model, const solver::Result& r, con
 
 }  // namespace
 
-nlohmann::json shape_json(const geometry::ShapeClass& c) {
+nlohmann::json shape_json(const analysis::ShapeClass& c) {
   return {{"class", c.family},
           {"subclass", c.subclass},
           {"spicules", c.spicules},
@@ -77,7 +77,7 @@ nlohmann::json shape_json(const geometry::ShapeClass& c) {
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r) {
   geometry::Geometry g(model.mesh());
   g.update(r.x, geometry::kAngles | geometry::kVolume);
-  const geometry::ShapeMeasures m = geometry::measure_shape(g, s.model.D0, s.model.diad_smoothing);
+  const analysis::ShapeMeasures m = analysis::measure_shape(g, s.model.D0, s.model.diad_smoothing);
   nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
@@ -87,7 +87,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
           {"units", "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm"},
           {"scene", s.source},
           {"name", s.name},
-          {"solver", r.method},
+          {"solver", solver::method_name(r.method)},
           {"vertices", model.mesh().num_vertices()},
           {"converged", r.converged},
           {"stop_reason", r.stop_reason},
@@ -105,7 +105,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
           {"pinned_edges", pinned},
           // The model has no self-avoidance: deep cups and tubes may pass through themselves.
           {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
-          {"shape", shape_json(geometry::classify_shape(model.mesh(), r.x))},
+          {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
           {"energy", energy},
           {"measures",
            {{"area", m.area},

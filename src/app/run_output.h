@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/shape_class.h"
 #include "config/scene.h"
 #include "energy/model.h"
-#include "geometry/shape_class.h"
 #include "solver/solver.h"
 
 namespace rbc::app {
@@ -21,7 +21,7 @@ std::string output_folder(const std::string& name, const std::string& configured
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
 
 /// The shape class and its criteria, as summary.json's "shape" object.
-nlohmann::json shape_json(const geometry::ShapeClass& c);
+nlohmann::json shape_json(const analysis::ShapeClass& c);
 
 /// Writes every output file of the run into `dir` (created if needed). Returns the summary.
 /// earlier_history: rows of a run this one resumed, kept ahead of its own in history.csv.

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/shape_class.h"
 #include "app/run_output.h"
-#include "geometry/shape_class.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
 #include "util/version.h"
@@ -108,7 +108,7 @@ void write_results(const std::string& path, const config::Study& study, const st
     if (s.is_object() && fs::exists(dir / "final.ply")) {
       try {
         const mesh::Surface f = mesh::read_mesh((dir / "final.ply").string());
-        const geometry::ShapeClass k = geometry::classify_shape(f.mesh, f.x);
+        const analysis::ShapeClass k = analysis::classify_shape(f.mesh, f.x);
         std::ostringstream row;
         row.precision(6);
         row << ',' << k.family << ',' << csv_field(k.subclass) << ',' << k.spicules << ',' << k.concave_regions << ','

@@ -2,6 +2,7 @@
 // The only file that sees CLI11; every subcommand lives in src/app.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <map>
 
 #include "app/commands.h"
 #include "util/error.h"
@@ -97,14 +98,16 @@ int main(int argc, char** argv) {
   auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
   c_mesh->require_subcommand(1);
   auto* m_gen = c_mesh->add_subcommand("generate", "icosphere mapped to a shape");
+  const std::map<std::string, rbc::mesh::Shape> shapes = {
+      {"sfs", rbc::mesh::Shape::Sfs}, {"sphere", rbc::mesh::Shape::Sphere}, {"ellipsoid", rbc::mesh::Shape::Ellipsoid}};
   m_gen->add_option("--shape", ma.shape, "sfs | sphere | ellipsoid")
-      ->check(CLI::IsMember({"sfs", "sphere", "ellipsoid"}))
-      ->capture_default_str();
-  m_gen->add_option("--level", ma.level, "subdivisions 1..7")->check(CLI::Range(1, 7))->capture_default_str();
-  m_gen->add_option("--area", ma.area, "sfs: area (µm²)")->capture_default_str();
-  m_gen->add_option("--reduced-volume", ma.reduced_volume, "sfs: reduced volume")->capture_default_str();
-  m_gen->add_option("--radius", ma.radius, "sphere: radius (µm)")->capture_default_str();
-  m_gen->add_option("--axes", ma.axes, "ellipsoid: three semi-axes (µm)")->expected(3);
+      ->transform(CLI::CheckedTransformer(shapes, CLI::ignore_case))
+      ->default_str("sfs");
+  m_gen->add_option("--level", ma.params.level, "subdivisions 1..7")->check(CLI::Range(1, 7))->capture_default_str();
+  m_gen->add_option("--area", ma.params.area, "sfs: area (µm²)")->capture_default_str();
+  m_gen->add_option("--reduced-volume", ma.params.reduced_volume, "sfs: reduced volume")->capture_default_str();
+  m_gen->add_option("--radius", ma.params.radius, "sphere: radius (µm)")->capture_default_str();
+  m_gen->add_option("--axes", ma.params.axes, "ellipsoid: three semi-axes (µm)")->expected(3);
   m_gen->add_option("-o,--output", ma.output, "output file (.off .ply .obj .vtp)")->required();
   auto* m_rem = c_mesh->add_subcommand("remesh", "isotropic remeshing (CGAL)");
   m_rem->add_option("input", ma.input)->required();

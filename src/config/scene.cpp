@@ -13,51 +13,16 @@
 #include <sstream>
 
 #include "config/toml_file.h"
+#include "energy/registry.h"
 #include "util/error.h"
 #include "util/version.h"
 
 namespace rbc::config {
 namespace {
 
-// ---- units ---------------------------------------------------------------------------------
-// value_SI = value_sim × si_per_sim (MODEL §1: l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).
-constexpr double kEps = 4.142e-21, kLen = 1e-6, kMass = 1e-9;
-const double kTau = kLen * std::sqrt(kMass / kEps);
-
-enum class Dim { None, Length, Area, Volume, Energy, Stiffness, Pressure, Force, Curvature, Time, Mass, Damping };
-struct DimInfo {
-  const char *sim, *si;
-  double si_per_sim;
-};
-DimInfo dim_info(Dim d) {
-  switch (d) {
-    case Dim::None:
-      return {"", "", 1};
-    case Dim::Length:
-      return {"µm", "m", kLen};
-    case Dim::Area:
-      return {"µm²", "m²", kLen * kLen};
-    case Dim::Volume:
-      return {"µm³", "m³", kLen * kLen * kLen};
-    case Dim::Energy:
-      return {"ε", "J", kEps};
-    case Dim::Stiffness:
-      return {"ε/µm²", "N/m", kEps / (kLen * kLen)};
-    case Dim::Pressure:
-      return {"ε/µm³", "J/m³", kEps / (kLen * kLen * kLen)};
-    case Dim::Force:
-      return {"ε/µm", "N", kEps / kLen};
-    case Dim::Curvature:
-      return {"1/µm", "1/m", 1 / kLen};
-    case Dim::Time:
-      return {"τ = 0.491356 s", "s", kTau};
-    case Dim::Mass:
-      return {"m = 1e-9 kg", "kg", kMass};
-    case Dim::Damping:
-      return {"m/τ", "kg/s", kMass / kTau};
-  }
-  return {"", "", 1};
-}
+using units::Dim;
+using units::dim_info;
+using units::DimInfo;
 
 // ---- schema ----------------------------------------------------------------------------------
 struct Context {
@@ -192,8 +157,10 @@ Entry word(std::string key, std::string doc, Ref ref, std::vector<std::string> c
 }
 
 /// An enum spelled as one of the given words.
-template <class E, class Ref>
-Entry choice(std::string key, std::string doc, Ref ref, std::vector<std::pair<std::string, E>> names) {
+template <class E, class Ref, class Names = std::vector<std::pair<std::string, E>>>
+Entry choice(std::string key, std::string doc, Ref ref, const Names& spelled) {
+  std::vector<std::pair<std::string, E>> names;
+  for (const auto& [w, v] : spelled) names.emplace_back(std::string(w), v);
   Entry e;
   e.key = key;
   e.doc = std::move(doc);
@@ -243,6 +210,31 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
   return e;
 }
 
+// The solver's options, described next to their struct (solver/options.h), as schema entries.
+struct SolverEntries {
+  std::vector<Entry>& out;
+  template <class T>
+  static auto field(T solver::Options::*member) {
+    return [member](Scene& s) -> T& { return s.solver.*member; };
+  }
+  template <class T>
+  void real(const char* key, const char* doc, Dim dim, T solver::Options::*m, double lo, double hi,
+            bool open_lo = false) {
+    out.push_back(config::real(key, doc, dim, field(m), lo, hi, open_lo));
+  }
+  template <class T>
+  void integer(const char* key, const char* doc, T solver::Options::*m, long lo, long hi) {
+    out.push_back(config::integer(key, doc, field(m), lo, hi));
+  }
+  void boolean(const char* key, const char* doc, bool solver::Options::*m) {
+    out.push_back(config::boolean(key, doc, field(m)));
+  }
+  template <class E, class Names>
+  void choice(const char* key, const char* doc, E solver::Options::*m, const Names& names) {
+    out.push_back(config::choice<E>(key, doc, field(m), names));
+  }
+};
+
 #define REF(member)        \
   [](Scene & s) -> auto& { \
     return s.member;       \
@@ -260,24 +252,33 @@ const std::vector<Entry>& schema() {
         word("units", "units of every number in this file: simulation (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg) or SI",
              REF(units), {"simulation", "SI"}),
         // mesh
-        word("mesh.source", "reference (stress-free) mesh: stress-free oblate spheroid, sphere, ellipsoid, or a file",
-             REF(mesh.source), {"sfs", "sphere", "ellipsoid", "file"}),
+        choice<MeshSource>("mesh.source",
+                           "reference (stress-free) mesh: stress-free oblate spheroid, sphere, ellipsoid, or a file",
+                           REF(mesh.source),
+                           std::vector<std::pair<std::string, MeshSource>>{{"sfs", MeshSource::Sfs},
+                                                                           {"sphere", MeshSource::Sphere},
+                                                                           {"ellipsoid", MeshSource::Ellipsoid},
+                                                                           {"file", MeshSource::File}}),
         word("mesh.file", "mesh file (.off .ply .obj) for source = file, relative to this config file", REF(mesh.file),
              {}),
         integer("mesh.level", "icosphere subdivisions: 1..7 give 42, 162, 642, 2562, 10242, 40962, 163842 vertices",
-                REF(mesh.level), 1, 7),
-        real("mesh.area", "sfs: area of the mesh (exact, after rescaling)", Dim::Area, REF(mesh.area), 0, big, true),
+                REF(mesh.shape.level), 1, 7),
+        real("mesh.area", "sfs: area of the mesh (exact, after rescaling)", Dim::Area, REF(mesh.shape.area), 0, big,
+             true),
         real("mesh.reduced_volume", "sfs: reduced volume of the continuum spheroid", Dim::None,
-             REF(mesh.reduced_volume), 0, 1, true),
-        real("mesh.radius", "sphere: radius", Dim::Length, REF(mesh.radius), 0, big, true),
-        triple("mesh.axes", "ellipsoid: semi-axes along x, y, z", Dim::Length, REF(mesh.axes)),
+             REF(mesh.shape.reduced_volume), 0, 1, true),
+        real("mesh.radius", "sphere: radius", Dim::Length, REF(mesh.shape.radius), 0, big, true),
+        triple("mesh.axes", "ellipsoid: semi-axes along x, y, z", Dim::Length, REF(mesh.shape.axes)),
         integer("mesh.remesh_vertices", "> 0: remesh isotropically (CGAL) to about this many vertices; 0: keep",
                 REF(mesh.remesh_vertices), 0, 10000000),
         // start
-        word("start.shape",
-             "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
-             "a file with the same connectivity",
-             REF(start.shape), {"reference", "sphere", "file"}),
+        choice<StartShape>(
+            "start.shape",
+            "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
+            "a file with the same connectivity",
+            REF(start.shape),
+            std::vector<std::pair<std::string, StartShape>>{
+                {"reference", StartShape::Reference}, {"sphere", StartShape::Sphere}, {"file", StartShape::File}}),
         word("start.file", "start mesh file for shape = file (same vertex count and faces as the reference)",
              REF(start.file), {}),
         real("start.perturb", "uniform random displacement amplitude per coordinate", Dim::Length, REF(start.perturb),
@@ -288,8 +289,11 @@ const std::vector<Entry>& schema() {
                 "has no self-avoidance (summary.json reports self_intersections)",
                 REF(start.allow_self_intersection)),
         // model
-        word("model.form", "what terms.X = \"on\" means: the paper's nonlinear barrier form or the classic linear form",
-             REF(form), {"nonlinear", "classic"}),
+        choice<energy::TermForm>(
+            "model.form", "what terms.X = \"on\" means: the paper's nonlinear barrier form or the classic linear form",
+            REF(form),
+            std::vector<std::pair<std::string, energy::TermForm>>{{"nonlinear", energy::TermForm::Nonlinear},
+                                                                  {"classic", energy::TermForm::Classic}}),
         integer("model.n", "power n̂ of the nonlinear law (Eq. 17)", REF(model.n), 1, 12),
         choice<References>("model.references",
                            "per-element reference lengths/areas: each element's own in the stress-free mesh, or "
@@ -335,61 +339,34 @@ const std::vector<Entry>& schema() {
         real("limits.beta_L", "lower area-difference ratio βL: ΔA > βL ΔA0, ΔA′ > βL ΔA0′", Dim::None,
              REF(model.beta_L), -big, big),
         real("limits.beta_U", "upper area-difference ratio βU", Dim::None, REF(model.beta_U), -big, big),
-        // moduli
-        real("moduli.ks", "shear modulus (springs)", Dim::Stiffness, REF(model.ks), 0, big),
-        real("moduli.kb", "bending modulus", Dim::Energy, REF(model.kb), 0, big),
-        real("moduli.ka", "local (triangle) area modulus", Dim::Stiffness, REF(model.ka), 0, big),
-        real("moduli.kA", "total area modulus", Dim::Stiffness, REF(model.kA), 0, big),
-        real("moduli.kv", "volume modulus", Dim::Pressure, REF(model.kv), 0, big),
-        real("moduli.kad", "direction-dependent area-difference (DDAD) modulus", Dim::Energy, REF(model.kad), 0, big),
-        real("moduli.kad_prime", "direction-independent area-difference (DIAD) modulus", Dim::Energy,
-             REF(model.kad_prime), 0, big),
-        // targets
-        real("targets.A0", "target total area", Dim::Area, REF(model.A0), -big, big),
-        real("targets.V0", "target volume", Dim::Volume, REF(model.V0), -big, big),
-        real("targets.dA0", "target area difference ΔA0 (DDAD)", Dim::Area, REF(model.dA0), -big, big),
-        real("targets.dA0_prime", "target area difference ΔA0′ (DIAD)", Dim::Area, REF(model.dA0_prime), -big, big),
-        // classic springs
-        real("spring.x0", "classic WLC–POW: l0/lmax", Dim::None, REF(model.wlc_x0), 0, 1, true),
-        integer("spring.q", "classic WLC–POW: exponent of the power-law repulsion", REF(model.pow_q), 1, 8),
-        // solver
-        word("solver.method", "minimiser (lbfgs: preconditioned L-BFGS) or the damped dynamics (verlet)",
-             REF(solver.method), {"lbfgs", "nlopt", "ipopt", "verlet"}),
-        real("solver.gtol", "stop when the largest gradient component ‖∇U‖∞ is at most this", Dim::Force,
-             REF(solver.gtol), 0, big, true),
-        integer("solver.max_evaluations", "give up (not converged) after this many energy evaluations",
-                REF(solver.max_evaluations), 1, 1000000000),
-        integer("solver.memory", "L-BFGS history length", REF(solver.memory), 1, 100),
-        integer("solver.checkpoint_every",
-                "iterations (verlet: steps) between checkpoints in the run folder, for run --resume; 0: only "
-                "the final one",
-                REF(solver.checkpoint_every), 0, 1000000000),
-        integer("solver.precondition_every", "iterations between preconditioner rebuilds",
-                REF(solver.precondition_every), 1, 100000),
-        word("solver.preconditioner",
-             "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap) or full",
-             REF(solver.preconditioner), {"vertex", "full"}),
-        boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
-                REF(solver.constrain_delta_a)),
-        boolean("solver.ipopt_warm_start",
-                "ipopt: first find the penalty equilibrium by lbfgs, then hold A and V exactly (much faster)",
-                REF(solver.ipopt_warm_start)),
-        integer("solver.target_stages",
-                "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged "
-                "only for starts far from the stress-free reference, <= 15 % in V and 25 % in dA0, dA0_prime "
-                "per stage; 0: never)",
-                REF(solver.target_stages), -1, 100),
-        real("dynamics.dt", "verlet time step", Dim::Time, REF(solver.dt), 0, big, true),
-        real("dynamics.mass", "verlet particle mass", Dim::Mass, REF(solver.mass), 0, big, true),
-        real("dynamics.damping", "verlet drag coefficient μ (MODEL §7)", Dim::Damping, REF(solver.damping), 0, big),
-        real("dynamics.t_max", "verlet: give up after this much time", Dim::Time, REF(solver.t_max), 0, big, true),
-        word("output.dir", "run folder; empty: out/<name> under the current directory", REF(output_dir), {}),
     };
-    for (energy::Property p : energy::kAllProperties) {
-      const std::string k(energy::property_key(p));
-      v.push_back(word("terms." + k, "on (model.form), off, classic or nonlinear",
-                       [p](Scene & s) -> auto& { return s.terms[static_cast<int>(p)]; },
-                       {"on", "off", "classic", "nonlinear"}));
+    // Moduli and targets: one key each per property, from the registry.
+    for (const energy::PropertyInfo& i : energy::properties()) {
+      const auto m = i.modulus.member;
+      v.push_back(real(
+          std::string(i.modulus.key), std::string(i.modulus.doc),
+          i.modulus.dim, [m](Scene & s) -> auto& { return s.model.*m; }, 0, big));
+    }
+    for (const energy::PropertyInfo& i : energy::properties())
+      if (!i.target.key.empty()) {
+        const auto m = i.target.member;
+        v.push_back(real(
+            std::string(i.target.key), std::string(i.target.doc),
+            i.target.dim, [m](Scene & s) -> auto& { return s.model.*m; }, -big, big));
+      }
+    v.push_back(real("spring.x0", "classic WLC–POW: l0/lmax", Dim::None, REF(model.wlc_x0), 0, 1, true));
+    v.push_back(integer("spring.q", "classic WLC–POW: exponent of the power-law repulsion", REF(model.pow_q), 1, 8));
+    SolverEntries solver{v};
+    solver::describe_options(solver);
+    v.push_back(word("output.dir", "run folder; empty: out/<name> under the current directory", REF(output_dir), {}));
+    for (const energy::PropertyInfo& i : energy::properties()) {
+      std::vector<std::string> words = {"on", "off", "classic", "nonlinear"};
+      for (energy::LawKind k : i.laws) words.emplace_back(energy::law_key(k));
+      v.push_back(word(
+          "terms." + std::string(i.key),
+          "on (model.form), off, classic, nonlinear, or a law by name (" + std::string(energy::law_key(i.classic)) +
+              " is classic, " + std::string(energy::law_key(i.nonlinear)) + " nonlinear)",
+          [p = i.property](Scene & s) -> auto& { return s.terms[static_cast<int>(p)]; }, words));
     }
     return v;
   }();
@@ -488,19 +465,16 @@ Scene read_table(toml::table& t, Context& c) {
   check_unknown(t, "", known, sections, c);
   for (const Entry& e : schema())
     if (const toml::node* n = find(t, e.key)) e.read(s, *n, c);
-  for (energy::Property p : energy::kAllProperties) {
-    const std::string& w = s.terms[static_cast<int>(p)];
-    s.model.form[static_cast<int>(p)] = w == "off"            ? energy::TermForm::Off
-                                        : w == "classic"      ? energy::TermForm::Classic
-                                        : w == "nonlinear"    ? energy::TermForm::Nonlinear
-                                        : s.form == "classic" ? energy::TermForm::Classic
-                                                              : energy::TermForm::Nonlinear;
+  for (const energy::PropertyInfo& i : energy::properties()) {
+    energy::LawKind law;
+    energy::law_from_word(i, s.terms[static_cast<int>(i.property)], s.form, law);  // the schema checked the word
+    s.model.set_law(i.property, law);
   }
   for (const energy::ParamIssue& issue : energy::validate(s.model))
     c.fail(issue.key, find(t, issue.key), issue.message);
-  if (s.mesh.source == "file" && s.mesh.file.empty())
+  if (s.mesh.source == MeshSource::File && s.mesh.file.empty())
     c.fail("mesh.file", find(t, "mesh.source"), "mesh.source = \"file\" needs mesh.file");
-  if (s.start.shape == "file" && s.start.file.empty())
+  if (s.start.shape == StartShape::File && s.start.file.empty())
     c.fail("start.file", find(t, "start.shape"), "start.shape = \"file\" needs start.file");
   // Paths in the file are relative to the file; they are kept absolute, so that the resolved
   // config.toml of a run folder (read again by `run --resume`) names the same files.

@@ -9,42 +9,28 @@
 #include <vector>
 
 #include "energy/parameters.h"
+#include "mesh/shapes.h"
+#include "solver/options.h"
 
 namespace rbc::config {
 
-/// The reference (stress-free) mesh.
+/// The reference (stress-free) mesh: generated, or read from a file.
+enum class MeshSource { Sfs, Sphere, Ellipsoid, File };
 struct MeshSpec {
-  std::string source = "sfs";                                // sfs | sphere | ellipsoid | file
-  std::string file;                                          // for source = file; relative to the config file
-  int level = 4;                                             // icosphere subdivisions (1..7): 42 … 163842 vertices
-  double area = 140;                                         // sfs: mesh area
-  double reduced_volume = 0.94;                              // sfs: reduced volume of the continuum spheroid
-  double radius = 3.3377906;                                 // sphere
-  std::array<double, 3> axes{3.822692, 3.822692, 2.392029};  // ellipsoid semi-axes
+  MeshSource source = MeshSource::Sfs;
+  std::string file;  // for source = file; relative to the config file
+  mesh::ShapeParams shape;
   int remesh_vertices = 0;  // > 0: CGAL isotropic remeshing to about this many vertices
 };
 
-/// Where the solver starts (the reference mesh by default).
+/// Where the solver starts: the reference mesh, its projection onto a sphere, or a file.
+enum class StartShape { Reference, Sphere, File };
 struct StartSpec {
-  std::string shape = "reference";  // reference | sphere | file
+  StartShape shape = StartShape::Reference;
   std::string file;
   double perturb = 0;  // uniform noise amplitude per coordinate
   std::int64_t seed = 1;
   bool allow_self_intersection = false;  // continuation from a self-touching shape (no self-avoidance)
-};
-
-struct SolverSpec {
-  std::string method = "lbfgs";  // lbfgs | nlopt | ipopt | verlet
-  double gtol = 3e-4;            // stop when ‖∇U‖∞ ≤ gtol (ε/l)
-  int max_evaluations = 200000;
-  int memory = 10;                                            // L-BFGS history
-  long checkpoint_every = 10000;                              // iterations (verlet: steps) between checkpoints
-  int precondition_every = 20;                                // iterations between preconditioner rebuilds
-  std::string preconditioner = "vertex";                      // vertex (K ⊗ I₃, fast) | full (3·#V Gauss–Newton)
-  bool constrain_delta_a = false;                             // ipopt: ΔA as a hard constraint too (bilayer couple)
-  bool ipopt_warm_start = true;                               // ipopt: start from the L-BFGS penalty equilibrium
-  int target_stages = -1;                                     // lbfgs: staged V0, ΔA0, ΔA0′ (−1 auto, 0 off)
-  double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 };
 
 struct Scene {
@@ -54,10 +40,18 @@ struct Scene {
   MeshSpec mesh;
   StartSpec start;
   energy::ModelParams model;
-  std::array<std::string, 7> terms{"on", "on", "on", "on", "on", "on", "on"};  // on | off | classic | nonlinear
-  std::string form = "nonlinear";                                              // what "on" means
-  SolverSpec solver;
+  // As written: on | off | classic | nonlinear | a law's name (resolved into model.law).
+  std::array<std::string, energy::kPropertyCount> terms = all_on();
+  energy::TermForm form = energy::TermForm::Nonlinear;  // what "on" means
+  solver::Options solver;
   std::string output_dir;  // empty: out/<name>
+
+ private:
+  static std::array<std::string, energy::kPropertyCount> all_on() {
+    std::array<std::string, energy::kPropertyCount> a;
+    a.fill("on");
+    return a;
+  }
 };
 
 /// Reads a scene; `overrides` are "key=value" pairs applied on top of the file (value in TOML

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "geometry/measures.h"
+#include "geometry/totals.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/error.h"
@@ -13,10 +13,11 @@ namespace {
 mesh::Surface reference_surface(const Scene& s, const std::string& mesh_override) {
   if (!mesh_override.empty()) return mesh::read_mesh(mesh_override);
   const MeshSpec& m = s.mesh;
-  if (m.source == "file") return mesh::read_mesh(m.file);
-  if (m.source == "sphere") return mesh::ellipsoid(m.level, m.radius, m.radius, m.radius);
-  if (m.source == "ellipsoid") return mesh::ellipsoid(m.level, m.axes[0], m.axes[1], m.axes[2]);
-  return mesh::stress_free_spheroid(m.level, m.area, m.reduced_volume);
+  if (m.source == MeshSource::File) return mesh::read_mesh(m.file);
+  return mesh::generate(m.source == MeshSource::Sphere      ? mesh::Shape::Sphere
+                        : m.source == MeshSource::Ellipsoid ? mesh::Shape::Ellipsoid
+                                                            : mesh::Shape::Sfs,
+                        m.shape);
 }
 
 // Radial projection about the centroid onto the sphere of the same mesh area.
@@ -53,9 +54,9 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   mesh::check_geometry(ref.mesh, ref.x, "reference mesh");
   check_embedded(ref.mesh, ref.x, "reference mesh");
   std::vector<double> start;
-  if (s.start.shape == "sphere") {
+  if (s.start.shape == StartShape::Sphere) {
     start = sphere_start(ref);
-  } else if (s.start.shape == "file") {
+  } else if (s.start.shape == StartShape::File) {
     mesh::Surface f = mesh::read_mesh(s.start.file);
     if (f.mesh.faces() != ref.mesh.faces())
       throw InputError(located(s.start.file, 0, "start mesh must have the reference mesh's vertices and faces"));

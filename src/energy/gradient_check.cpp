@@ -33,7 +33,8 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
   // θ = 0). So its directions are zeroed on the hinges with |θ| < θ_cut, and steps are bounded so
   // that no other θ moves by more than a quarter of max(θ_cut, ϵ): |dθ/dh| ≤ 4√3 / (min wing height)
   // for ‖d‖∞ = 1. The smoothed variant (ϵ > 0) is checked everywhere with its own, smaller θ_cut.
-  const double width = model.terms()[term]->kink_width();
+  const GlobalTerm* global = model.terms()[term]->global();
+  const double width = global ? global->kink_width() : -1;
   const bool kinked = width >= 0;
   const double theta_cut = kinked ? std::max(5e-3, 5 * width) : 0;
   std::vector<char> masked(n, 0);

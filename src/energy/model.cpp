@@ -17,8 +17,8 @@ Model::Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, con
   if (!issues.empty()) throw InputError(issues.front().key + ": " + issues.front().message);
   geometry::Geometry ref(mesh);
   ref.update(reference_x, geometry::kAngles | geometry::kVolume);
-  for (Property prop : kAllProperties)
-    if (auto t = make_term(prop, params_, ref, continued)) {
+  for (const PropertyInfo& i : properties())
+    if (auto t = make_term(i.property, params_, ref, continued)) {
       needs_ |= t->needs();
       terms_.push_back(std::move(t));
     }
@@ -72,10 +72,10 @@ Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local,
     if (!(mask & (1u << i))) continue;
     const auto& t = terms_[i];
     t->gauss_newton(geom_, local);
-    std::vector<double> u(dimension());
-    if (const double w = t->rank_one(geom_, u); w >= 0) {
+    if (const GlobalTerm* global = t->global()) {
+      std::vector<double> u(dimension());
+      gn.w.push_back(global->rank_one(geom_, u));
       gn.u.push_back(std::move(u));
-      gn.w.push_back(w);
     }
   }
   return gn;

@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "energy/term.h"
+#include "energy/registry.h"
 
 namespace rbc::energy {
 
 struct Evaluation {
   double total = 0;
-  // Same order as Model::terms() (at most seven, so no allocation per evaluation); the entries
+  // Same order as Model::terms() (at most one per property, so no allocation per evaluation); the entries
   // past terms().size() stay 0.
-  std::array<double, kAllProperties.size()> per_term{};
+  std::array<double, kPropertyCount> per_term{};
   bool feasible = true;  // false: some element outside its limits (pure laws only)
   Violation violation;
 };

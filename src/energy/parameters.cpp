@@ -1,14 +1,12 @@
 #include "energy/parameters.h"
 
+#include <string>
+
+#include "energy/registry.h"
+
 #include <cmath>
 
 namespace rbc::energy {
-
-std::string_view property_key(Property p) {
-  static constexpr std::array<std::string_view, 7> keys = {"spring", "bending", "local_area", "total_area",
-                                                           "volume", "ddad",    "diad"};
-  return keys[static_cast<int>(p)];
-}
 
 double Coefficient::khat(int n) const {
   return K / std::pow(ratio(), n);
@@ -17,28 +15,6 @@ double Coefficient::khat(int n) const {
 double curvature_scale(const ModelParams& p) {
   const double a0s = p.l0 * p.l0 / (2 * std::sqrt(3.0));  // equilateral edge area
   return (p.bending_scale == BendingScale::TwoPi ? 2 * M_PI : M_PI) * p.l0 / a0s;
-}
-
-Coefficient coefficient(const ModelParams& p, Property prop) {
-  const double aL = p.alpha_L, aU = p.alpha_U;
-  switch (prop) {
-    case Property::Spring:
-      return {prop, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, aL - 1, aU - 1};
-    case Property::Bending:
-      return {prop, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -aU, aU};
-    case Property::LocalArea:
-      return {prop, p.ka * p.a0, aL * aL - 1, aU * aU - 1};
-    case Property::TotalArea:
-      return {prop, p.kA * p.A0, aL * aL - 1, aU * aU - 1};
-    case Property::Volume:
-      return {prop, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
-    case Property::Ddad:
-      return {prop, M_PI * p.kad * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0 / p.A0, (p.beta_U - 1) * p.dA0 / p.A0};
-    case Property::Diad:
-      return {prop, M_PI * p.kad_prime * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0_prime / p.A0,
-              (p.beta_U - 1) * p.dA0_prime / p.A0};
-  }
-  return {prop, 0, -1, 1};
 }
 
 double nonlinear_khat(const ModelParams& p, Property prop) {
@@ -66,11 +42,11 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
   auto need = [&out](bool ok, const char* key, std::string msg) {
     if (!ok) out.push_back({key, std::move(msg)});
   };
-  auto on = [&p](Property q) { return p.form_of(q) != TermForm::Off; };
-  auto nonlinear = [&p](Property q) { return p.form_of(q) == TermForm::Nonlinear; };
+  auto on = [&p](Property q) { return p.on(q); };
+  auto nonlinear = [&p](Property q) { return p.law_of(q) == LawKind::Barrier; };
   auto any_nonlinear = [&]() {
-    for (Property q : kAllProperties)
-      if (nonlinear(q)) return true;
+    for (const PropertyInfo& i : properties())
+      if (nonlinear(i.property)) return true;
     return false;
   };
   const auto v = [](double x) { return std::to_string(x); };
@@ -85,13 +61,9 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
     need(p.beta_U > 1, "limits.beta_U",
          "beta_U = " + v(p.beta_U) + " must be > 1: the target area difference must be inside its limits");
   }
-  need(!on(Property::Spring) || p.ks > 0, "moduli.ks", "shear modulus ks must be > 0 (or switch terms.spring off)");
-  need(!on(Property::Bending) || p.kb > 0, "moduli.kb", "bending modulus kb must be > 0 (or switch terms.bending off)");
-  need(!on(Property::LocalArea) || p.ka > 0, "moduli.ka", "local area modulus ka must be > 0 (or switch it off)");
-  need(!on(Property::TotalArea) || p.kA > 0, "moduli.kA", "total area modulus kA must be > 0 (or switch it off)");
-  need(!on(Property::Volume) || p.kv > 0, "moduli.kv", "volume modulus kv must be > 0 (or switch it off)");
-  need(!on(Property::Ddad) || p.kad > 0, "moduli.kad", "DDAD modulus kad must be > 0 (or switch it off)");
-  need(!on(Property::Diad) || p.kad_prime > 0, "moduli.kad_prime", "DIAD modulus kad_prime must be > 0");
+  for (const PropertyInfo& i : properties())
+    need(!on(i.property) || p.*i.modulus.member > 0, i.modulus.key.data(),
+         std::string(i.modulus.doc) + " must be > 0 (or switch terms." + std::string(i.key) + " off)");
   need(!nonlinear(Property::Ddad) || p.dA0 > 0, "targets.dA0",
        "the nonlinear DDAD term needs dA0 > 0 (its limits are multiples of dA0), got " + v(p.dA0));
   need(!nonlinear(Property::Diad) || p.dA0_prime > 0, "targets.dA0_prime",

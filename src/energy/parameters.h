@@ -1,6 +1,6 @@
 #pragma once
 // The physical parameters of a scene, always in simulation units (l = 1 µm, ε = 4.142e-21 J).
-// Defaults are the paper's Table III bold values (MODEL §1.1). The config layer converts SI input
+// Defaults are the paper's Table III bold values (docs/model.md §1.1). The config layer converts SI input
 // and fills this struct; nothing below it knows about files.
 #include <array>
 #include <string>
@@ -9,27 +9,27 @@
 
 namespace rbc::energy {
 
-/// The seven geometric properties of Tan's model, one energy term each.
+/// The seven geometric properties of Tan's model, one energy term each (registry.h lists them).
 enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad };
-inline constexpr std::array<Property, 7> kAllProperties = {Property::Spring,    Property::Bending, Property::LocalArea,
-                                                           Property::TotalArea, Property::Volume,  Property::Ddad,
-                                                           Property::Diad};
+inline constexpr int kPropertyCount = static_cast<int>(Property::Diad) + 1;
 /// Config key of a property ("spring", "bending", "local_area", "total_area", "volume", "ddad", "diad").
 std::string_view property_key(Property p);
 
-enum class TermForm { Off, Classic, Nonlinear };
+/// The law U(δ) of a term (law.h); Off: the term is not built and costs nothing.
+enum class LawKind { Off, Quadratic, Barrier, WlcPow };
+/// What a scene's terms.X = "on" means: each property's classic law or its nonlinear one (registry.h).
+enum class TermForm { Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
-enum class BendingScale { TwoPi, Pi };          // MODEL §4.2: Helfrich-consistent (2π) or literal-limit (π)
-// MODEL §10 / SDE_PROBE: ADE k̂ fixed at the limits of reference targets (by default the
-// discocyte's), from the stage's own (Eq. 28), or the hybrid: DDAD the stage's, DIAD the reference's.
+enum class BendingScale { TwoPi, Pi };          // docs/model.md §4.2: m_c = 2π l0/a0s, or π l0/a0s with 4× classic
+// docs/model.md §10: ADE k̂ fixed at the limits of reference targets (by default the discocyte's),
+// from the stage's own (Eq. 28), or the hybrid: DDAD the stage's, DIAD the reference's.
 enum class AdeKhat { Fixed, PerStage, Hybrid };
 // l0, a0 of the coefficient formulas: the mesh's own (a0 = A0/#T, l0 the equilateral edge of that
-// area; MODEL §2: that is how [T]'s 0.251, 0.0273 arise at 2562 vertices), or the given values.
+// area; docs/model.md §2: that is how [T]'s 0.251, 0.0273 arise at 2562 vertices), or the given values.
 enum class ElementSizes { Mesh, Given };
 
 struct ModelParams {
-  std::array<TermForm, 7> form{TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear,
-                               TermForm::Nonlinear, TermForm::Nonlinear, TermForm::Nonlinear};
+  std::array<LawKind, kPropertyCount> law = all(LawKind::Barrier);
   int n = 2;  // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
@@ -50,7 +50,16 @@ struct ModelParams {
   double wlc_x0 = 1.0 / 2.2;
   int pow_q = 1;
 
-  TermForm form_of(Property p) const { return form[static_cast<int>(p)]; }
+  LawKind law_of(Property p) const { return law[static_cast<int>(p)]; }
+  bool on(Property p) const { return law_of(p) != LawKind::Off; }
+  void set_law(Property p, LawKind k) { law[static_cast<int>(p)] = k; }
+
+ private:
+  static constexpr std::array<LawKind, kPropertyCount> all(LawKind k) {
+    std::array<LawKind, kPropertyCount> a{};
+    a.fill(k);
+    return a;
+  }
 };
 
 /// p with l0, a0 taken from a mesh of `faces` triangles when p.element_sizes is Mesh: the

@@ -1,16 +1,22 @@
 #pragma once
-// A term = a measure (δ per element, or one global δ) + a law U(δ) + per-element weights.
-// One virtual call per term per evaluation; the element loop inside is monomorphic.
+// A term = a measure (δ per element, or one global δ) combined with a law U(δ) and a modulus.
+// Element terms sum over the mesh's edges or faces; global terms hold one measure Q of the whole
+// surface (A, V, ΔA, ΔA′) with δ = (Q − Q0)/N. One virtual call per term per evaluation; the element
+// loop inside is monomorphic (term_templates.h). Which terms exist, and with which laws, is the
+// registry's business (registry.h).
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "energy/law.h"
-#include "energy/measures.h"
 #include "energy/parameters.h"
+#include "geometry/geometry.h"
 
 namespace rbc::energy {
+
+using geometry::Adjoint;
+using geometry::Geometry;
 
 /// The first element found outside its limits in a pure-law evaluation.
 struct Violation {
@@ -33,37 +39,54 @@ struct LimitUsage {
   int element = -1;
 };
 
+/// One global measure Q(x) of the surface and its gradient: what a global term penalises, and what
+/// a constrained solver holds fixed instead (Ipopt's A = A0, V = V0).
+class GlobalMeasure {
+ public:
+  virtual ~GlobalMeasure() = default;
+  virtual Property property() const = 0;
+  virtual unsigned needs() const = 0;
+  virtual double value(const Geometry& g) const = 0;
+  /// Overwrites out (3·#V) with ∇Q.
+  virtual void gradient(const Geometry& g, std::span<double> out) const = 0;
+};
+
 class Term {
  public:
   virtual ~Term() = default;
   virtual Property property() const = 0;
-  virtual TermForm form() const = 0;
+  virtual LawKind law() const = 0;
   std::string name() const { return std::string(property_key(property())); }
   virtual unsigned needs() const = 0;
   /// U of this term at the geometry's coordinates. If adj is non-null, adds ∂U/∂(l, θ, a, V).
   /// If an element is outside its limits (pure law), returns +inf and fills *violation.
   virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
   virtual LimitUsage limit_usage(const Geometry& g) const = 0;
-  /// Element terms: adds the lower blocks (a ≥ b) of Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (U″ clamped at 0).
-  virtual void gauss_newton(const Geometry&, BlockSink&) const {}
-  /// Global terms: writes u = ∇δ (3·#V) and returns the weight U″(δ) ≥ 0; element terms return −1.
-  virtual double rank_one(const Geometry&, std::span<double>) const { return -1; }
-  /// Global terms, seen as U(Q) of their measure Q (so a solver can hold Q as a variable of its
-  /// own, as Ipopt does): Q(x), ∇Q (3·#V), and U with its first two derivatives in Q.
-  virtual bool is_global() const { return false; }
-  virtual double measure_value(const Geometry&) const { return 0; }
-  virtual void measure_gradient(const Geometry&, std::span<double>) const {}
-  virtual LawValue law_of_measure(double) const { return {}; }
+  /// Adds the lower blocks (a ≥ b) of the term's sparse Gauss–Newton part: element terms
+  /// Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (U″ clamped at 0); global terms only what their measure's own
+  /// curvature adds element by element (the smoothed DIAD |θ|), their rank-one part being
+  /// GlobalTerm::rank_one.
+  virtual void gauss_newton(const Geometry& g, BlockSink& out) const = 0;
   /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
   /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
   virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;
-  /// Width in θ of the term's |θ| kink at θ_j = 0 (DIAD: the smoothing ϵ, 0 for the exact |θ|);
-  /// negative for terms smooth in θ. Finite-difference steps must stay well inside it.
-  virtual double kink_width() const { return -1; }
+  /// The global interface of a global term; nullptr for element terms.
+  virtual const class GlobalTerm* global() const { return nullptr; }
 };
 
-/// Builds the term of one property in the form the parameters ask for; nullptr if it is off.
-/// reference_x: the stress-free coordinates that define per-element references l0_j, a0_t.
-std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geometry& reference, bool continued);
+/// A global term seen as U(Q) of its measure Q, so that a solver can hold Q as a variable of its
+/// own (as Ipopt does).
+class GlobalTerm : public Term {
+ public:
+  const GlobalTerm* global() const final { return this; }
+  virtual const GlobalMeasure& measure() const = 0;
+  /// U and its first two derivatives in Q.
+  virtual LawValue law_of_measure(double q) const = 0;
+  /// Writes u = ∇δ (3·#V) and returns the Gauss–Newton weight U″(δ) ≥ 0.
+  virtual double rank_one(const Geometry& g, std::span<double> u) const = 0;
+  /// Width in θ of the measure's |θ| kink at θ_j = 0 (DIAD: its smoothing ϵ, 0 for the exact |θ|);
+  /// negative for measures smooth in θ. Finite-difference steps must stay well inside it.
+  virtual double kink_width() const { return -1; }
+};
 
 }  // namespace rbc::energy

@@ -1,5 +1,6 @@
 #include "geometry/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "util/parallel.h"
@@ -41,9 +42,14 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       area_(mesh.num_faces()),
       theta_(mesh.num_edges()) {}
 
+bool Geometry::current_at(std::span<const double> x, unsigned needs) const {
+  return (computed_ & needs) == needs && x.size() == x_.size() && std::equal(x.begin(), x.end(), x_.begin());
+}
+
 void Geometry::update(std::span<const double> x, unsigned needs) {
-  x_ = x;
+  x_.assign(x.begin(), x.end());
   if (needs & kAngles) needs |= kAreas | kLengths;
+  computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
   if (needs & kLengths)

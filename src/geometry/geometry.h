@@ -36,7 +36,12 @@ class Geometry {
   const mesh::TriMesh& mesh() const { return mesh_; }
   /// Whether loops over this mesh's elements run on several threads (util/parallel.h).
   bool parallel() const { return parallel_; }
+  /// The coordinates of the last update (a copy: the geometry never refers to a caller's array).
   std::span<const double> x() const { return x_; }
+  /// The quantities (Needs bits) the last update computed.
+  unsigned computed() const { return computed_; }
+  /// Whether the quantities in `needs` are current at x.
+  bool current_at(std::span<const double> x, unsigned needs) const;
   double length(int j) const { return len_[j]; }
   double angle(int j) const { return theta_[j]; }
   double area(int t) const { return area_[t]; }
@@ -62,7 +67,8 @@ class Geometry {
  private:
   const mesh::TriMesh& mesh_;
   bool parallel_;
-  std::span<const double> x_;
+  std::vector<double> x_;
+  unsigned computed_ = 0;
   std::vector<double> len_, unit_;     // per edge: l, ê (3)
   std::vector<double> normal_, area_;  // per face: unit normal n (3), a
   std::vector<double> theta_;          // per edge

@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "geometry/measures.h"
+#include "geometry/totals.h"
 
 namespace rbc::mesh {
 
@@ -97,6 +97,18 @@ void perturb(std::vector<double>& x, double amplitude, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-amplitude, amplitude);
   for (double& v : x) v += u(rng);
+}
+
+Surface generate(Shape shape, const ShapeParams& p) {
+  switch (shape) {
+    case Shape::Sphere:
+      return ellipsoid(p.level, p.radius, p.radius, p.radius);
+    case Shape::Ellipsoid:
+      return ellipsoid(p.level, p.axes[0], p.axes[1], p.axes[2]);
+    case Shape::Sfs:
+      break;
+  }
+  return stress_free_spheroid(p.level, p.area, p.reduced_volume);
 }
 
 }  // namespace rbc::mesh

@@ -1,6 +1,7 @@
 #pragma once
 // Procedural meshes (no CGAL): the icosphere and its maps onto spheres, ellipsoids and the
 // stress-free oblate spheroid (SFS) of MODEL §2.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,18 @@ Spheroid oblate_spheroid(double area, double reduced_volume);
 /// The SFS: the oblate spheroid of (A, v), then uniformly rescaled so that the *mesh* area is
 /// exactly A (MODEL §2: factor 1.000598 at level 4).
 Surface stress_free_spheroid(int level, double area, double reduced_volume);
+
+/// The procedural shapes, and their parameters (the defaults: the SFS of A = 140 µm², v = 0.94, the
+/// sphere of that area, and the continuum spheroid's semi-axes).
+enum class Shape { Sfs, Sphere, Ellipsoid };
+struct ShapeParams {
+  int level = 4;                                             // icosphere subdivisions (1..7): 42 … 163842 vertices
+  double area = 140;                                         // sfs: mesh area
+  double reduced_volume = 0.94;                              // sfs: reduced volume of the continuum spheroid
+  double radius = 3.3377906;                                 // sphere
+  std::array<double, 3> axes{3.822692, 3.822692, 2.392029};  // ellipsoid semi-axes
+};
+Surface generate(Shape shape, const ShapeParams& p);
 
 /// Scales x about the origin so that the mesh area equals `area`.
 void rescale_to_area(const TriMesh& mesh, std::vector<double>& x, double area);

@@ -6,7 +6,6 @@
 #include <map>
 #include <set>
 
-#include "energy/measures.h"
 #include "geometry/hessians.h"
 #include "util/interrupt.h"
 
@@ -16,8 +15,9 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+// A hard constraint Q(x) = target, Q one of the problem's global measures.
 struct Constraint {
-  energy::Property property;
+  const energy::GlobalMeasure* measure;
   double target;
 };
 
@@ -66,27 +66,28 @@ class HessianSink final : public energy::BlockSink {
 // carries the Gauss–Newton curvature of every objective term.
 class MembraneNlp final : public Ipopt::TNLP {
  public:
-  MembraneNlp(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon, Result& r)
-      : model_(model),
-        x0_(x0),
+  MembraneNlp(Problem& problem, const Options& o, Monitor& mon, Result& r)
+      : problem_(problem),
+        x0_(problem.x()),
         o_(o),
         mon_(mon),
         r_(r),
-        nx_(static_cast<Index>(x0.size())),
-        pattern_(model.mesh()),
-        geom_(model.mesh()),
-        last_finite_(x0) {
-    const auto& p = model.params();
-    hard_ = {{energy::Property::TotalArea, p.A0}, {energy::Property::Volume, p.V0}};
-    if (o.constrain_delta_a) hard_.push_back({energy::Property::Ddad, p.dA0});
-    for (std::size_t i = 0; i < model.terms().size(); ++i) {
-      const auto& t = *model.terms()[i];
+        nx_(static_cast<Index>(x0_.size())),
+        pattern_(problem.mesh()),
+        last_finite_(x0_) {
+    const auto& p = problem.params();
+    using energy::Property;
+    hard_ = {{&problem.global_measure(Property::TotalArea), p.A0}, {&problem.global_measure(Property::Volume), p.V0}};
+    if (o.constrain_delta_a) hard_.push_back({&problem.global_measure(Property::Ddad), p.dA0});
+    const auto& terms = problem.model().terms();
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      const energy::GlobalTerm* global = terms[i]->global();
       bool hard = false;
-      for (const auto& c : hard_) hard |= c.property == t.property();
-      if (!t.is_global())
+      for (const auto& c : hard_) hard |= c.measure->property() == terms[i]->property();
+      if (!global)
         element_mask_ |= 1u << i;
       else if (!hard)
-        lifted_.push_back(&t), lifted_mask_ |= 1u << i;
+        lifted_.push_back(global), lifted_mask_ |= 1u << i;
     }
   }
 
@@ -108,8 +109,7 @@ class MembraneNlp final : public Ipopt::TNLP {
   }
   bool get_starting_point(Index, bool, Number* z, bool, Number*, Number*, Index, bool, Number*) override {
     std::copy(x0_.begin(), x0_.end(), z);
-    update(z);
-    for (std::size_t k = 0; k < lifted_.size(); ++k) z[nx_ + k] = lifted_[k]->measure_value(geom_);
+    for (std::size_t k = 0; k < lifted_.size(); ++k) z[nx_ + k] = problem_.measure_value(lifted_[k]->measure(), x0_);
     return true;
   }
   bool eval_f(Index, const Number* z, bool, Number& f) override {
@@ -125,10 +125,11 @@ class MembraneNlp final : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* z, bool, Index, Number* g) override {
-    update(z);
-    for (std::size_t k = 0; k < hard_.size(); ++k) g[k] = value(hard_[k].property) - hard_[k].target;
+    const std::span<const double> x(z, nx_);
+    for (std::size_t k = 0; k < hard_.size(); ++k)
+      g[k] = problem_.measure_value(*hard_[k].measure, x) - hard_[k].target;
     for (std::size_t k = 0; k < lifted_.size(); ++k)
-      g[hard_.size() + k] = lifted_[k]->measure_value(geom_) - z[nx_ + k];
+      g[hard_.size() + k] = problem_.measure_value(lifted_[k]->measure(), x) - z[nx_ + k];
     return true;
   }
   bool eval_jac_g(Index, const Number* z, bool, Index m, Index, Index* rows, Index* cols, Number* values) override {
@@ -141,10 +142,11 @@ class MembraneNlp final : public Ipopt::TNLP {
         rows[e] = C + static_cast<Index>(k), cols[e] = nx_ + static_cast<Index>(k);
       return true;
     }
-    update(z);
-    for (Index k = 0; k < C; ++k) gradient(hard_[k].property, values + k * nx_);
+    const std::span<const double> x(z, nx_);
+    for (Index k = 0; k < C; ++k)
+      problem_.measure_gradient(*hard_[k].measure, x, std::span<double>(values + k * nx_, nx_));
     for (std::size_t k = 0; k < lifted_.size(); ++k)
-      lifted_[k]->measure_gradient(geom_, std::span<double>(values + (C + k) * nx_, nx_));
+      problem_.measure_gradient(lifted_[k]->measure(), x, std::span<double>(values + (C + k) * nx_, nx_));
     for (std::size_t k = 0; k < lifted_.size(); ++k) values[m * nx_ + k] = -1.0;
     return true;
   }
@@ -160,7 +162,7 @@ class MembraneNlp final : public Ipopt::TNLP {
     std::fill(values, values + nh, 0.0);
     HessianSink sink(pattern_, values, obj_factor);
     // The lifted terms add their own sparse curvature (DIAD smoothing) through the same blocks.
-    model_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_ | lifted_mask_);
+    problem_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_ | lifted_mask_);
     for (std::size_t k = 0; k < lifted_.size(); ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
     // The exact curvature of the hard A and V constraints, λ_k ∇²c_k: without it Ipopt's steps
@@ -170,22 +172,23 @@ class MembraneNlp final : public Ipopt::TNLP {
     for (std::size_t k = 0; k < hard_.size(); ++k) {
       HessianSink constraint(pattern_, values, lambda[k]);
       const geometry::HessianBlock add = [&constraint](int a, int b, const double* m) { constraint.add(a, b, m); };
-      if (hard_[k].property == energy::Property::TotalArea) geometry::total_area_hessian(model_.mesh(), x, add);
-      if (hard_[k].property == energy::Property::Volume) geometry::volume_hessian(model_.mesh(), x, add);
+      const energy::Property p = hard_[k].measure->property();
+      if (p == energy::Property::TotalArea) geometry::total_area_hessian(problem_.mesh(), x, add);
+      if (p == energy::Property::Volume) geometry::volume_hessian(problem_.mesh(), x, add);
     }
     return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
-    if (!x_.empty()) {
-      std::vector<double> g(nx_);
-      const energy::Evaluation e = model_.evaluate(x_, g);
-      mon_.record(iter, mon_.elapsed(), x_, e, g_, true);
+    if (!x_.empty()) {  // the history row carries the whole energy, lifted terms included
+      std::vector<double> g;
+      const energy::Evaluation e = problem_.evaluate(x_, g);
+      mon_.record(iter, mon_.elapsed(), x_, e, g, true);
     }
     if (interrupt_requested())
       r_.stop_reason = "interrupted";
-    else if (mon_.evaluations() >= o_.max_evaluations)
+    else if (problem_.evaluations() >= o_.max_evaluations)
       r_.stop_reason = "max_evaluations";
     return r_.stop_reason.empty();
   }
@@ -221,42 +224,20 @@ class MembraneNlp final : public Ipopt::TNLP {
       return;
     x_.assign(z, z + nx_);
     s_.assign(z + nx_, z + nx_ + lifted_.size());
-    f_ = mon_.evaluate(x_, g_, element_mask_).total;
+    f_ = problem_.evaluate(x_, g_, element_mask_).total;
     for (std::size_t k = 0; k < lifted_.size(); ++k) f_ += lifted_[k]->law_of_measure(s_[k]).u;
     have_f_ = true;
     if (std::isfinite(f_)) last_finite_ = x_;
   }
-  void update(const Number* z) { geom_.update(std::span<const double>(z, nx_), geometry::kAngles | geometry::kVolume); }
-  double value(energy::Property p) const {
-    if (p == energy::Property::TotalArea) return geom_.total_area();
-    if (p == energy::Property::Volume) return geom_.volume();
-    return geom_.delta_a(model_.params().D0);
-  }
-  void gradient(energy::Property p, Number* out) const {
-    geometry::Adjoint adj;
-    adj.reset(model_.mesh());
-    energy::AdjointSink sink{adj};
-    if (p == energy::Property::TotalArea)
-      energy::TotalAreaMeasure{}.chain(geom_, 1.0, sink);
-    else if (p == energy::Property::Volume)
-      energy::VolumeMeasure{}.chain(geom_, 1.0, sink);
-    else
-      energy::DdadMeasure{model_.params().D0}.chain(geom_, 1.0, sink);
-    std::span<double> g(out, nx_);
-    std::fill(g.begin(), g.end(), 0.0);
-    geom_.backprop(adj, g);
-  }
-
-  energy::Model& model_;
-  const std::vector<double>& x0_;
+  Problem& problem_;
+  const std::vector<double> x0_;
   const Options& o_;
   Monitor& mon_;
   Result& r_;
   Index nx_;
   HessianPattern pattern_;
-  geometry::Geometry geom_;
   std::vector<Constraint> hard_;
-  std::vector<const energy::Term*> lifted_;
+  std::vector<const energy::GlobalTerm*> lifted_;
   unsigned element_mask_ = 0, lifted_mask_ = 0;
   std::vector<double> x_, s_, g_, last_finite_;
   double f_ = 0;
@@ -266,13 +247,15 @@ class MembraneNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-Result ipopt(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   Result r;
   r.constrained = true;
-  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(model, x0, o, mon, r);
+  const std::vector<double> x0 = problem.x();
+  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);  // no console output
   app->Options()->SetStringValue("linear_solver", "mumps");                           // the only one Debian's Ipopt has
-  app->Options()->SetIntegerValue("mumps_pivot_order", 6);       // DEPS.md §5: the default ordering can need 150 GB
+  app->Options()->SetIntegerValue("mumps_pivot_order",
+                                  6);  // Ipopt 3.11 with MUMPS: the default ordering can ask for 150 GB
   app->Options()->SetStringValue("nlp_scaling_method", "none");  // tolerances in our own units
   app->Options()->SetNumericValue("tol", o.gtol);
   app->Options()->SetNumericValue("dual_inf_tol", o.gtol);

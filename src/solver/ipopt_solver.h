@@ -9,6 +9,6 @@ namespace rbc::solver {
 /// same blocks that precondition L-BFGS); the global terms' rank-one parts and the constraints'
 /// curvature are left out (they are dense or indefinite), so convergence is linear, not
 /// quadratic. MUMPS with pivot order 6; one solve per process (Ipopt 3.11 is not thread-safe).
-Result ipopt(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon);
+Result ipopt(Problem& problem, const Options& o, Monitor& mon);
 
 }  // namespace rbc::solver

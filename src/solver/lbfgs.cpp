@@ -37,47 +37,32 @@ void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::
   for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
 }
 
-// Whether the model's current geometry (the last point evaluated) has an element past a barrier
-// limit. The continued laws stay finite there, so that a line search can bracket, but a step
-// that leaves the model's domain is too long: every accepted iterate stays inside every limit.
-bool past_limit(const energy::Model& model) {
-  for (const auto& t : model.terms())
-    if (t->limit_usage(model.geometry()).fraction >= 1) return true;
-  return false;
-}
-
-double mean_edge_length(energy::Model& model, const std::vector<double>& x) {
-  geometry::Geometry g(model.mesh());
-  g.update(x, geometry::kLengths);
-  return g.mean_length();
-}
-
 }  // namespace
 
-Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mon) {
   constexpr double c1 = 1e-4, c2 = 0.9;
   Result r;
-  std::vector<double> x = x0, g, xn, gn, d;
+  std::vector<double> x = problem.x(), g, xn, gn, d;
   long iter = 0;
-  if (const Checkpoint* c = o.resume) {  // x and the count; the curvature memory starts empty
+  if (const Checkpoint* c = hooks.resume) {  // x and the count; the curvature memory starts empty
     x = c->x, iter = c->iteration;
-    mon.add_evaluations(c->evaluations);
+    problem.add_evaluations(c->evaluations);
   }
-  energy::Evaluation e = mon.evaluate(x, g);
-  Preconditioner P(model, o.sigma, o.preconditioner == "full" ? PreconditionerKind::Full : PreconditionerKind::Vertex);
+  energy::Evaluation e = problem.evaluate(x, g);
+  Preconditioner P(problem, o.sigma, o.preconditioner);
   P.rebuild(x);
   r.factorizations = 1;
   // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton
   // model (positive definite) can promise steps the true, buckling energy does not honour.
-  const double max_step = 0.5 * mean_edge_length(model, x);
+  const double max_step = 0.5 * problem.mean_length(x);
   std::deque<Pair> mem;
-  auto state = [&] { return Checkpoint{"lbfgs", iter, mon.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
+  auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
   // Stall: U falls by less than 1e-5 (relative) over 200 iterations while ‖∇U‖∞ stays above
-  // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (MODEL §6), where the
+  // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (docs/model.md §6), where the
   // gradient stays at ~100 ε/µm. A run that converges, even slowly, has ‖∇U‖∞ below 1 by then.
   constexpr int kStallIterations = 200;
   double window_start = e.total;
-  if (!o.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
+  if (!hooks.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
     if (iter > 0 && iter % kStallIterations == 0) {
@@ -102,19 +87,20 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
       gd = dot(g, d);
     }
     // Weak-Wolfe bracketing line search; an approximate-Wolfe step is accepted when the change
-    // in f is at round-off, where Armijo can no longer be decided (MINIMISER_PROBE §2).
+    // in f is at round-off, where Armijo can no longer be decided (src/solver/README.md).
     double lo = 0, hi = INFINITY, a = std::min(1.0, max_step / std::max(inf_norm(d), 1e-300));
     bool accepted = false;
     energy::Evaluation en;
     for (int ls = 0; ls < 40 && !accepted; ++ls) {
       xn.resize(x.size());
       for (std::size_t i = 0; i < x.size(); ++i) xn[i] = x[i] + a * d[i];
-      en = mon.evaluate(xn, gn);
+      en = problem.evaluate(xn, gn);
       const double gnd = dot(gn, d);
       const bool round_off = std::abs(en.total - e.total) <= 1e-12 * std::abs(e.total);
-      if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd)
-        accepted = true;
-      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd || past_limit(model))
+      if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd) accepted = true;
+      // A step into an element's barrier is too long even where the continued laws stay finite
+      // (they are so only that the search can bracket): every accepted iterate is inside every limit.
+      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd || problem.worst_limit(xn).fraction >= 1)
         hi = a;
       else if (gnd < c2 * gd)
         lo = a;
@@ -143,7 +129,7 @@ Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options&
     e = en;
     ++iter;
     mon.record(iter, mon.elapsed(), x, e, g);
-    if (o.checkpoint && o.checkpoint_every > 0 && iter % o.checkpoint_every == 0) o.checkpoint(state());
+    if (hooks.checkpoint && o.checkpoint_every > 0 && iter % o.checkpoint_every == 0) hooks.checkpoint(state());
   }
   mon.record(iter, mon.elapsed(), x, e, g, true);
   r.final_state = state();

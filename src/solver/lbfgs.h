@@ -3,9 +3,10 @@
 
 namespace rbc::solver {
 
-/// Preconditioned L-BFGS (MINIMISER_PROBE §6): two-loop recursion with H0 = P⁻¹ (P the
+/// Preconditioned L-BFGS (src/solver/README.md): two-loop recursion with H0 = P⁻¹ (P the
 /// Gauss–Newton + Woodbury preconditioner, rebuilt every options.precondition_every iterations),
 /// and a weak-Wolfe line search that accepts approximate-Wolfe steps once f is at round-off.
-Result lbfgs(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon);
+/// Starts at problem.x() (or hooks.resume).
+Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mon);
 
 }  // namespace rbc::solver

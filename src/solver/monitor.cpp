@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/measures.h"
+#include "analysis/shape_measures.h"
 #include "util/interrupt.h"
 
 namespace rbc::solver {
@@ -14,14 +14,8 @@ double inf_norm(const std::vector<double>& v) {
   return m;
 }
 
-Monitor::Monitor(energy::Model& model, const Options& options, const Progress& progress)
-    : model_(model), options_(options), progress_(progress), geom_(model.mesh()) {}
-
-energy::Evaluation Monitor::evaluate(const std::vector<double>& x, std::vector<double>& g, unsigned mask) {
-  ++evaluations_;
-  g.resize(x.size());
-  return model_.evaluate_masked(x, g, mask);
-}
+Monitor::Monitor(Problem& problem, const Options& options, const Progress& progress)
+    : problem_(problem), options_(options), progress_(progress) {}
 
 double Monitor::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -29,38 +23,33 @@ double Monitor::elapsed() const {
 
 HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& x, const energy::Evaluation& e,
                         const std::vector<double>& g) {
-  // Every solver records right after evaluating x, so the model's geometry is current; it is
-  // recomputed here only when the model's terms did not need angles.
-  const auto gx = model_.geometry().x();
-  const bool reuse =
-      (model_.needs() & geometry::kAngles) && gx.size() == x.size() && std::equal(gx.begin(), gx.end(), x.begin());
-  if (!reuse) geom_.update(x, geometry::kAngles | geometry::kVolume);
-  const geometry::Geometry& geom_now = reuse ? model_.geometry() : geom_;
+  // Every solver records right after evaluating x, so the model's geometry is usually current.
+  const geometry::Geometry& geom_now = problem_.geometry_at(x, geometry::kAngles | geometry::kVolume);
   HistoryRow r;
   r.iteration = iteration;
-  r.evaluations = evaluations_;
+  r.evaluations = problem_.evaluations();
   r.time = time;
   r.energy = e.total;
-  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + model_.terms().size());
+  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + problem_.model().terms().size());
   r.gnorm_inf = inf_norm(g);
   r.area = geom_now.total_area();
   r.volume = geom_now.volume();
-  const auto& p = model_.params();
+  const auto& p = problem_.params();
   r.delta_a = geom_now.delta_a(p.D0);
   r.delta_a_prime = geom_now.delta_a_prime(p.D0, p.diad_smoothing);
-  const int ne = model_.mesh().num_edges();
+  const int ne = problem_.mesh().num_edges();
   for (int j = 0; j < ne; ++j) {
     r.mean_length += geom_now.length(j) / ne;
     r.mean_curvature += geom_now.angle(j) * geom_now.length(j) / geom_now.edge_area(j) / ne;
   }
-  r.mean_area = r.area / model_.mesh().num_faces();
-  r.asphericity = geometry::asphericity(x);
+  r.mean_area = r.area / problem_.mesh().num_faces();
+  r.asphericity = analysis::asphericity(x);
   return r;
 }
 
 void Monitor::record(long iteration, double time, const std::vector<double>& x, const energy::Evaluation& e,
                      const std::vector<double>& g, bool force) {
-  if (!force && iteration % options_.record_every != 0) return;
+  if (!force && iteration % options_.record_every() != 0) return;
   if (iteration == last_recorded_) return;
   last_recorded_ = iteration;
   history_.push_back(row(iteration, time, x, e, g));
@@ -70,7 +59,7 @@ void Monitor::record(long iteration, double time, const std::vector<double>& x, 
 bool Monitor::must_stop(Result& r) const {
   if (interrupt_requested())
     r.stop_reason = "interrupted";
-  else if (evaluations_ >= options_.max_evaluations)
+  else if (problem_.evaluations() >= options_.max_evaluations)
     r.stop_reason = "max_evaluations";
   else
     return false;
@@ -87,18 +76,18 @@ bool Monitor::done(const std::vector<double>& g, Result& r) const {
 }
 
 void Monitor::finish(Result& r) {
-  std::vector<double> g(r.x.size());
-  const energy::Evaluation e = model_.evaluate(r.x, g);
+  std::vector<double> g;
+  const energy::Evaluation e = problem_.evaluate(r.x, g);
   r.energy = e.total;
-  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + model_.terms().size());
+  r.per_term.assign(e.per_term.begin(), e.per_term.begin() + problem_.model().terms().size());
   if (!r.constrained) r.gnorm_inf = inf_norm(g);  // constrained: the Lagrangian's, set by the solver
-  r.evaluations = evaluations_;
+  r.evaluations = problem_.evaluations();
   r.wall_time = elapsed();
   if (!std::isfinite(r.energy) || !std::isfinite(r.gnorm_inf)) {
     r.converged = false;
     r.stop_reason = "non_finite";
   }
-  // MODEL §8: relative changes of the globals (A, V, ΔA, ΔA′) and local averages (l̄, ā, m̄).
+  // docs/model.md §8: relative changes of the globals (A, V, ΔA, ΔA′) and local averages (l̄, ā, m̄).
   if (!r.x_previous.empty()) {
     const HistoryRow a = row(0, 0, r.x_previous, e, g), b = row(0, 0, r.x, e, g);
     auto rel = [](double p, double q) { return std::abs(q - p) / std::max(std::abs(p), 1e-300); };
@@ -107,12 +96,11 @@ void Monitor::finish(Result& r) {
     r.e_local = std::max(
         {rel(a.mean_length, b.mean_length), rel(a.mean_area, b.mean_area), rel(a.mean_curvature, b.mean_curvature)});
   }
-  geom_.update(r.x, geometry::kAngles | geometry::kVolume);
-  for (const auto& t : model_.terms()) {
-    const energy::LimitUsage u = t->limit_usage(geom_);
-    if (u.fraction > r.worst_limit_fraction) r.worst_limit_fraction = u.fraction, r.worst_limit_term = t->name();
-  }
+  const Problem::WorstLimit w = problem_.worst_limit(r.x);
+  r.worst_limit_fraction = w.fraction;
+  r.worst_limit_term = w.term;
   r.history = std::move(history_);
+  problem_.set_x(r.x);
 }
 
 }  // namespace rbc::solver

@@ -7,6 +7,7 @@ namespace rbc::solver {
 namespace {
 
 struct Context {
+  Problem& problem;
   Monitor& mon;
   const Options& o;
   nlopt::opt* opt;
@@ -21,7 +22,7 @@ struct Context {
 double objective(unsigned n, const double* xp, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   c.x.assign(xp, xp + n);
-  const energy::Evaluation e = c.mon.evaluate(c.x, c.g);
+  const energy::Evaluation e = c.problem.evaluate(c.x, c.g);
   if (grad)
     for (unsigned i = 0; i < n; ++i) grad[i] = c.g[i] / c.scale;
   ++c.calls;
@@ -44,28 +45,25 @@ double objective(unsigned n, const double* xp, double* grad, void* data) {
 
 }  // namespace
 
-Result nlopt_lbfgs(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
+Result nlopt_lbfgs(Problem& problem, const Options& o, Monitor& mon) {
   Result r;
+  const std::vector<double> x0 = problem.x();
   nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x0.size()));
   // Luksan's L-BFGS takes a unit first step along −∇f. On the stress-free state (|∇U|∞ ~ 4e3 ε/µm)
   // that lands at U ~ 1e27 and its line search gives up after 12 trials. Dividing U by a constant
   // (the minimiser is unchanged; later steps are scale-invariant) makes the first step move no
   // vertex by more than a tenth of a mean edge.
-  std::vector<double> g0(x0.size());
-  model.evaluate(x0, g0);
-  geometry::Geometry geo(model.mesh());
-  geo.update(x0, geometry::kLengths);
-  double lbar = 0;
-  for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += geo.length(j) / model.mesh().num_edges();
-  const double scale = std::max(1.0, inf_norm(g0) / (0.1 * lbar));
-  Context c{mon, o, &opt, r, scale, {}, {}, {}};
+  std::vector<double> g0;
+  problem.evaluate(x0, g0);
+  const double scale = std::max(1.0, inf_norm(g0) / (0.1 * problem.mean_length(x0)));
+  Context c{problem, mon, o, &opt, r, scale, {}, {}, {}};
   opt.set_min_objective(objective, &c);
   opt.set_vector_storage(o.memory);
   opt.set_ftol_rel(0);
   opt.set_xtol_rel(0);
   opt.set_maxeval(static_cast<int>(std::min<long>(o.max_evaluations, 2000000000L)));
-  // LD_LBFGS ends every run short of our gradient test as "failure" (round-off in its line search,
-  // DEPS.md §4), with x still usable; like a user would, restart from the best point while that helps.
+  // LD_LBFGS ends every run short of our gradient test as "failure" (round-off in its line search),
+  // with x still usable; like a user would, restart from the best point while that helps.
   // Restarts run unscaled: near the minimum a scaled gradient falls below Luksan's absolute
   // thresholds, and the first step is no longer a danger there.
   std::vector<double> x = x0;

@@ -59,23 +59,23 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 
 }  // namespace
 
-Preconditioner::Preconditioner(energy::Model& model, double sigma, PreconditionerKind kind)
-    : model_(model), sigma_(sigma), kind_(kind) {
-  if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(model.mesh());
-  work_.resize(model.dimension());
+Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKind kind)
+    : problem_(problem), sigma_(sigma), kind_(kind) {
+  if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
+  work_.resize(problem.dimension());
 }
 
 bool Preconditioner::rebuild(const std::vector<double>& x) {
-  const int n = model_.dimension();
+  const int n = problem_.dimension();
   energy::Model::RankOnes gn;
   if (kind_ == PreconditionerKind::Vertex) {
     std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
     VertexSink sink(K_);
-    gn = model_.gauss_newton(x, sink);
+    gn = problem_.gauss_newton(x, sink);
     K_.diagonal().array() += sigma_;
   } else {
     TripletSink sink;
-    gn = model_.gauss_newton(x, sink);
+    gn = problem_.gauss_newton(x, sink);
     for (int i = 0; i < n; ++i) sink.t.emplace_back(i, i, sigma_);
     K_.resize(n, n);
     K_.setFromTriplets(sink.t.begin(), sink.t.end());
@@ -105,7 +105,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
 }
 
 void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double>& out) const {
-  const int n = model_.dimension();
+  const int n = problem_.dimension();
   out.resize(n);
   if (kind_ == PreconditionerKind::Vertex) {
     // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K = P⁻¹ L D Lᵀ P, solved
@@ -138,7 +138,7 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
 }
 
 void Preconditioner::apply(const std::vector<double>& v, std::vector<double>& out) const {
-  const int n = model_.dimension();
+  const int n = problem_.dimension();
   out.resize(n);
   if (!ready_) {
     for (int i = 0; i < n; ++i) out[i] = v[i] / sigma_;

@@ -1,25 +1,26 @@
 #pragma once
 // P = Σ_e U″(δ_e) ∇δ_e∇δ_eᵀ (springs, triangles, bending edges) + σI, factorised by a sparse
 // LDLᵀ, plus the global terms (A, V, ΔA, ΔA′) as rank-one updates applied through Woodbury.
-// MINIMISER_PROBE §3: it takes the condition number at the minimum from ~4e4 to ~4.
+// Measured (src/solver/README.md): it takes the condition number at the minimum from ~4e4 to ~4.
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <memory>
 #include <vector>
 
-#include "energy/model.h"
+#include "solver/options.h"
+#include "solver/problem.h"
 
 namespace rbc::solver {
 
+/// PreconditionerKind (options.h):
 /// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
 ///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
 /// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3 on the 1-ring (2-ring hinge couplings
 ///         moved to the diagonal), factorised at #V × #V.
-enum class PreconditionerKind { Full, Vertex };
 
 class Preconditioner {
  public:
-  Preconditioner(energy::Model& model, double sigma, PreconditionerKind kind = PreconditionerKind::Vertex);
+  Preconditioner(Problem& problem, double sigma, PreconditionerKind kind = PreconditionerKind::Vertex);
   /// Assembles and factorises at x. Returns false if the factorisation failed.
   bool rebuild(const std::vector<double>& x);
   /// out = P⁻¹ v.
@@ -27,7 +28,7 @@ class Preconditioner {
 
  private:
   void solve_base(const std::vector<double>& v, std::vector<double>& out) const;  // B⁻¹ v
-  energy::Model& model_;
+  Problem& problem_;
   double sigma_;
   PreconditionerKind kind_;
   Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)

@@ -1,11 +1,13 @@
 #pragma once
 // One problem, four solvers: all minimise (or relax) the same Model on the same flat 3·#V
-// coordinate array, stop on the same rule (‖∇U‖∞ ≤ gtol) and report the same Result.
+// coordinate array (through solver::Problem), stop on the same rule (‖∇U‖∞ ≤ gtol) and report
+// the same Result.
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "energy/model.h"
+#include "solver/options.h"
 
 namespace rbc::solver {
 
@@ -23,24 +25,6 @@ struct Checkpoint {
   std::vector<double> x, v, x_previous;  // v: verlet velocities
 };
 using CheckpointSink = std::function<void(const Checkpoint&)>;
-
-struct Options {
-  std::string method = "lbfgs";  // lbfgs | nlopt | ipopt | verlet
-  double gtol = 3e-4;            // ε/µm
-  long max_evaluations = 200000;
-  int memory = 10;
-  int precondition_every = 20;
-  double sigma = 1.0;                     // shift of the Gauss–Newton preconditioner (ε/µm²)
-  std::string preconditioner = "vertex";  // vertex | full (preconditioner.h)
-  bool constrain_delta_a = false;
-  bool ipopt_warm_start = true;  // ipopt: start from the L-BFGS penalty equilibrium
-  int target_stages = -1;        // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1: auto, solve.cpp)
-  double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet
-  int record_every = 1;                                       // history row every N iterations (verlet: steps)
-  long checkpoint_every = 0;           // iterations (verlet: steps) between checkpoints; 0: only the final one
-  CheckpointSink checkpoint;           // receives the checkpoints (none if empty)
-  const Checkpoint* resume = nullptr;  // continue from this state instead of x0
-};
 
 /// One row of history.csv.
 struct HistoryRow {
@@ -66,7 +50,7 @@ struct Result {
   std::string worst_limit_term;
   std::vector<HistoryRow> history;
   std::string message;  // solver-specific detail
-  std::string method;
+  Method method = Method::Lbfgs;
   Checkpoint final_state;    // what a resumed run would continue from
   bool constrained = false;  // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
   double constraint_violation = 0;
@@ -75,9 +59,16 @@ struct Result {
 /// Called with each recorded history row (progress display).
 using Progress = std::function<void(const HistoryRow&)>;
 
+/// What a run reports to and continues from, beside its options.
+struct Hooks {
+  Progress progress;                   // each recorded history row (none if empty)
+  CheckpointSink checkpoint;           // the checkpoints (none if empty)
+  const Checkpoint* resume = nullptr;  // continue from this state instead of the start
+};
+
 /// Runs options.method from x0. `model` should use the continued laws; the pure twin is made here
 /// for the methods that need it. Never throws for non-convergence: the Result says.
-Result solve(energy::Model& model, const std::vector<double>& x0, const Options& options, const Progress& progress);
+Result solve(energy::Model& model, const std::vector<double>& x0, const Options& options, const Hooks& hooks = {});
 
 /// ‖v‖∞.
 double inf_norm(const std::vector<double>& v);

@@ -18,18 +18,17 @@ struct Measures {
   double volume, delta_a, delta_a_prime;
 };
 
-Measures measures(const energy::Model& model, const std::vector<double>& x) {
-  geometry::Geometry g(model.mesh());
-  g.update(x, geometry::kAngles | geometry::kVolume);
-  const auto& p = model.params();
+Measures measures(Problem& problem, const std::vector<double>& x) {
+  const geometry::Geometry& g = problem.geometry_at(x, geometry::kAngles | geometry::kVolume);
+  const auto& p = problem.params();
   return {g.volume(), g.delta_a(p.D0), g.delta_a_prime(p.D0, p.diad_smoothing)};
 }
 
 // Largest vertex distance between x and the reference after matching centroids, in mean
 // reference edge lengths.
-double distance_from_reference(const energy::Model& model, const std::vector<double>& x) {
-  const std::vector<double>& r = model.reference();
-  const int n = model.mesh().num_vertices();
+double distance_from_reference(Problem& problem, const std::vector<double>& x) {
+  const std::vector<double>& r = problem.model().reference();
+  const int n = problem.mesh().num_vertices();
   double shift[3] = {0, 0, 0};
   for (int v = 0; v < n; ++v)
     for (int k = 0; k < 3; ++k) shift[k] += (x[3 * v + k] - r[3 * v + k]) / n;
@@ -39,9 +38,7 @@ double distance_from_reference(const energy::Model& model, const std::vector<dou
     for (int k = 0; k < 3; ++k) d2 += std::pow(x[3 * v + k] - r[3 * v + k] - shift[k], 2);
     worst = std::max(worst, std::sqrt(d2));
   }
-  geometry::Geometry g(model.mesh());
-  g.update(r, geometry::kLengths);
-  return worst / g.mean_length();
+  return worst / problem.mean_length(r);
 }
 
 // Stages needed to go from a to b in steps of at most `step` (a ratio): geometric when both are
@@ -56,54 +53,55 @@ double between(double a, double b, double t) {
   return a > 0 && b > 0 ? a * std::pow(b / a, t) : a + (b - a) * t;
 }
 
-bool active(const energy::Model& model, energy::Property p) {
-  return model.params().form_of(p) != energy::TermForm::Off;
+bool active(const Problem& problem, energy::Property p) {
+  return problem.params().on(p);
 }
 
 }  // namespace
 
-int target_stages(const energy::Model& model, const std::vector<double>& x0, const Options& o) {
+int target_stages(Problem& problem, const Options& o) {
   if (o.target_stages >= 0) return o.target_stages;
-  if (distance_from_reference(model, x0) <= kNearReference) return 0;
-  return stages_needed(model, x0);
+  if (distance_from_reference(problem, problem.x()) <= kNearReference) return 0;
+  return stages_needed(problem, problem.x());
 }
 
-int stages_needed(const energy::Model& model, const std::vector<double>& x0) {
-  const Measures m = measures(model, x0);
-  const auto& p = model.params();
+int stages_needed(Problem& problem, const std::vector<double>& x0) {
+  const Measures m = measures(problem, x0);
+  const auto& p = problem.params();
   int stages = 0;
-  if (active(model, energy::Property::Volume)) stages = stages_between(m.volume, p.V0, kVolumeStep);
-  if (active(model, energy::Property::Ddad)) stages = std::max(stages, stages_between(m.delta_a, p.dA0, kAdeStep));
-  if (active(model, energy::Property::Diad))
+  if (active(problem, energy::Property::Volume)) stages = stages_between(m.volume, p.V0, kVolumeStep);
+  if (active(problem, energy::Property::Ddad)) stages = std::max(stages, stages_between(m.delta_a, p.dA0, kAdeStep));
+  if (active(problem, energy::Property::Diad))
     stages = std::max(stages, stages_between(m.delta_a_prime, p.dA0_prime, kAdeStep));
   return stages > 1 ? stages : 0;
 }
 
-std::vector<double> approach_targets(const energy::Model& model, const std::vector<double>& x0, const Options& o,
-                                     int stages, const Progress& progress, Monitor& mon, std::string& note) {
+std::vector<double> approach_targets(Problem& problem, const std::vector<double>& x0, const Options& o, int stages,
+                                     const Progress& progress, std::string& note) {
   std::vector<double> x = x0;
-  const Measures start = measures(model, x0);
-  const energy::ModelParams& end = model.params();
+  const Measures start = measures(problem, x0);
+  const energy::ModelParams& end = problem.params();
   Options loose = o;
   loose.gtol = std::max(o.gtol, kStageGradient);
   long evaluations = 0;
   for (int k = 1; k < stages; ++k) {
     // The stages share the run's evaluation budget; what they leave is the last stage's.
-    loose.max_evaluations = o.max_evaluations - mon.evaluations() - evaluations;
+    loose.max_evaluations = o.max_evaluations - problem.evaluations() - evaluations;
     if (loose.max_evaluations <= 0) break;
     const double t = static_cast<double>(k) / stages;
     energy::ModelParams p = end;
-    if (active(model, energy::Property::Volume)) p.V0 = between(start.volume, end.V0, t);
-    if (active(model, energy::Property::Ddad)) p.dA0 = between(start.delta_a, end.dA0, t);
-    if (active(model, energy::Property::Diad)) p.dA0_prime = between(start.delta_a_prime, end.dA0_prime, t);
-    energy::Model stage = model.with_params(p);
+    if (active(problem, energy::Property::Volume)) p.V0 = between(start.volume, end.V0, t);
+    if (active(problem, energy::Property::Ddad)) p.dA0 = between(start.delta_a, end.dA0, t);
+    if (active(problem, energy::Property::Diad)) p.dA0_prime = between(start.delta_a_prime, end.dA0_prime, t);
+    energy::Model stage_model = problem.model().with_params(p);
+    Problem stage(stage_model, x);
     Monitor m(stage, loose, progress);
-    const Result r = lbfgs(stage, x, loose, m);
+    const Result r = lbfgs(stage, loose, {}, m);
     x = r.x;
-    evaluations += m.evaluations();
+    evaluations += stage.evaluations();
     if (r.stop_reason == "interrupted") break;
   }
-  mon.add_evaluations(evaluations);
+  problem.add_evaluations(evaluations);
   note = "targets reached in " + std::to_string(stages) + " stages from V = " + std::to_string(start.volume) +
          ", ΔA = " + std::to_string(start.delta_a) + ", ΔA′ = " + std::to_string(start.delta_a_prime) + " (" +
          std::to_string(evaluations) + " evaluations before the last); ";

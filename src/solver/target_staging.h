@@ -24,21 +24,21 @@
 
 namespace rbc::solver {
 
-/// Stages for options.target_stages = −1: none if every vertex of x0 lies within half a mean
+/// Stages for options.target_stages = −1: none if every vertex of the start lies within half a mean
 /// reference edge of the reference (after removing the centroid shift: the stress-free start,
 /// perturbed or not); else enough that no stage changes V by more than 15 % or an active ADE
 /// target (ΔA0, ΔA0′) by more than 25 %, counted from the start's own V, ΔA, ΔA′.
-int target_stages(const energy::Model& model, const std::vector<double>& x0, const Options& options);
+int target_stages(Problem& problem, const Options& options);
 
 /// The stages the targets need from x0 (≤ 15 % in V, ≤ 25 % in ΔA0, ΔA0′ each), whatever the
 /// start; 0 if one step will do. solve() uses it when a direct start fails (see solve.cpp).
-int stages_needed(const energy::Model& model, const std::vector<double>& x0);
+int stages_needed(Problem& problem, const std::vector<double>& x0);
 
 /// Runs the intermediate stages (targets between the start's values and the scene's, each stage
 /// to ‖∇U‖∞ ≤ 0.1 ε/µm: they only steer the path) and returns the final stage's start. Their
-/// evaluations are added to `mon`; `note` says what was done. An interrupted stage ends the
+/// evaluations are added to the problem's; `note` says what was done. An interrupted stage ends the
 /// staging early.
-std::vector<double> approach_targets(const energy::Model& model, const std::vector<double>& x0, const Options& options,
-                                     int stages, const Progress& progress, Monitor& mon, std::string& note);
+std::vector<double> approach_targets(Problem& problem, const std::vector<double>& x0, const Options& options,
+                                     int stages, const Progress& progress, std::string& note);
 
 }  // namespace rbc::solver

@@ -4,11 +4,10 @@
 
 namespace rbc::solver {
 
-Result verlet(energy::Model& model, const std::vector<double>& x0, const Options& o, Monitor& mon) {
-  (void)model;
+Result verlet(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mon) {
   Result r;
-  const std::size_t n = x0.size();
-  std::vector<double> x = x0, v(n, 0.0), g, xn(n), vh(n), gn;
+  const std::size_t n = problem.x().size();
+  std::vector<double> x = problem.x(), v(n, 0.0), g, xn(n), vh(n), gn;
   double t = 0, dt = o.dt;
   const double m = o.mass, mu = o.damping;
   long step = 0;
@@ -17,15 +16,17 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
   // spent. Checked every 10 000 steps: less than 1e-3 of the nominal progress (10 000·Δt) means stop.
   constexpr long kWindow = 10000;
   double t_window = 0;
-  if (const Checkpoint* c = o.resume) {  // the whole integrator state: the trajectory continues exactly
+  if (const Checkpoint* c = hooks.resume) {  // the whole integrator state: the trajectory continues exactly
     x = c->x, v = c->v, t = c->time, dt = c->dt, step = c->iteration, good = c->good_steps, t_window = c->t_window;
     r.x_previous = c->x_previous;
-    mon.add_evaluations(c->evaluations);
+    problem.add_evaluations(c->evaluations);
   }
-  energy::Evaluation e = mon.evaluate(x, g);
-  auto state = [&] { return Checkpoint{"verlet", step, mon.evaluations(), t, dt, good, t_window, x, v, r.x_previous}; };
+  energy::Evaluation e = problem.evaluate(x, g);
+  auto state = [&] {
+    return Checkpoint{"verlet", step, problem.evaluations(), t, dt, good, t_window, x, v, r.x_previous};
+  };
   std::string limited_term;
-  if (!o.resume) mon.record(step, t, x, e, g, true);  // a resumed run's first row is already written
+  if (!hooks.resume) mon.record(step, t, x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
     if (t >= o.t_max) {
@@ -38,7 +39,7 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
       xn[i] = x[i] + dt * vh[i];
     }
     // 3: forces; the guard: a step that crosses a limit is redone with Δt/2.
-    const energy::Evaluation en = mon.evaluate(xn, gn);
+    const energy::Evaluation en = problem.evaluate(xn, gn);
     if (!en.feasible || !std::isfinite(en.total)) {
       dt *= 0.5;
       ++halvings;
@@ -73,7 +74,7 @@ Result verlet(energy::Model& model, const std::vector<double>& x0, const Options
       t_window = t;
     }
     mon.record(step, t, x, e, g);
-    if (o.checkpoint && o.checkpoint_every > 0 && step % o.checkpoint_every == 0) o.checkpoint(state());
+    if (hooks.checkpoint && o.checkpoint_every > 0 && step % o.checkpoint_every == 0) hooks.checkpoint(state());
   }
   mon.record(step, t, x, e, g, true);
   r.final_state = state();

@@ -31,7 +31,9 @@ const Case& case_at(int level) {
 
 energy::ModelParams params(energy::TermForm form, int only = -1) {
   energy::ModelParams p;
-  for (int i = 0; i < 7; ++i) p.form[i] = only < 0 || i == only ? form : energy::TermForm::Off;
+  energy::set_form(p, form);
+  for (const auto& i : energy::properties())
+    if (only >= 0 && static_cast<int>(i.property) != only) p.set_law(i.property, energy::LawKind::Off);
   return p;
 }
 
@@ -41,7 +43,7 @@ void per_vertex(benchmark::State& state, int vertices) {
       benchmark::Counter(vertices, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// Args: level, form (1 classic, 2 nonlinear), term (−1: all seven), gradient (0/1).
+// Args: level, form (0 classic, 1 nonlinear), term (−1: all seven), gradient (0/1).
 void BM_Evaluate(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
   const auto form = static_cast<energy::TermForm>(state.range(1));
@@ -54,14 +56,14 @@ void BM_Evaluate(benchmark::State& state) {
 void models(benchmark::internal::Benchmark* b) {
   b->ArgNames({"level", "form", "term", "grad"});
   for (int level = 3; level <= 6; ++level)
-    for (int form : {1, 2})
+    for (int form : {0, 1})
       for (int grad : {0, 1}) b->Args({level, form, -1, grad});
 }
 
 void terms(benchmark::internal::Benchmark* b) {
   b->ArgNames({"level", "form", "term", "grad"});
-  for (int form : {1, 2})
-    for (int term = 0; term < 7; ++term)
+  for (int form : {0, 1})
+    for (int term = 0; term < energy::kPropertyCount; ++term)
       for (int grad : {0, 1}) b->Args({4, form, term, grad});
 }
 
@@ -69,7 +71,8 @@ void terms(benchmark::internal::Benchmark* b) {
 void BM_PreconditionerBuild(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
   energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
-  solver::Preconditioner P(model, 1.0,
+  solver::Problem problem(model, c.x);
+  solver::Preconditioner P(problem, 1.0,
                            state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
   for (auto _ : state) benchmark::DoNotOptimize(P.rebuild(c.x));
   per_vertex(state, c.sfs.mesh.num_vertices());
@@ -78,7 +81,8 @@ void BM_PreconditionerBuild(benchmark::State& state) {
 void BM_PreconditionerApply(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
   energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
-  solver::Preconditioner P(model, 1.0, solver::PreconditionerKind::Vertex);
+  solver::Problem problem(model, c.x);
+  solver::Preconditioner P(problem, 1.0, solver::PreconditionerKind::Vertex);
   P.rebuild(c.x);
   std::vector<double> v(c.x), out;
   for (auto _ : state) {

@@ -4,13 +4,11 @@
 #include <span>
 
 #include "geometry/geometry.h"
+#include "geometry/totals.h"
 
-namespace rbc::geometry {
+namespace rbc::analysis {
 
-double total_area(const mesh::TriMesh& mesh, std::span<const double> x);
-double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x);
-/// v = V / (4π R0³/3), R0 = √(A/4π).
-double reduced_volume(double area, double volume);
+using geometry::Geometry;
 
 struct ShapeMeasures {
   double area, volume, reduced_volume;
@@ -29,4 +27,4 @@ double asphericity(std::span<const double> x);
 /// All measures at the geometry's current coordinates (geometry must be updated with angles).
 ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing);
 
-}  // namespace rbc::geometry
+}  // namespace rbc::analysis

@@ -1,4 +1,4 @@
-#include "geometry/measures.h"
+#include "analysis/shape_measures.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,7 +7,11 @@
 #include <map>
 #include <vector>
 
-namespace rbc::geometry {
+namespace rbc::analysis {
+
+using geometry::Geometry;
+using geometry::reduced_volume;
+
 namespace {
 
 // Eq. 31 applied to three eigenvalues.
@@ -73,18 +77,6 @@ double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
 
 }  // namespace
 
-double total_area(const mesh::TriMesh& mesh, std::span<const double> x) {
-  Geometry g(mesh);
-  g.update(x, kAreas);
-  return g.total_area();
-}
-
-double enclosed_volume(const mesh::TriMesh& mesh, std::span<const double> x) {
-  Geometry g(mesh);
-  g.update(x, kVolume);
-  return g.volume();
-}
-
 namespace {
 
 // Centroid c and gyration tensor G = (1/#V) Σ (x_i − c)(x_i − c)ᵀ of the vertices.
@@ -105,11 +97,6 @@ std::pair<Eigen::Vector3d, Eigen::Matrix3d> gyration(std::span<const double> x) 
 double asphericity(std::span<const double> x) {
   const Eigen::Matrix3d G = gyration(x).second;
   return deformation_index(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(G, Eigen::EigenvaluesOnly).eigenvalues());
-}
-
-double reduced_volume(double area, double volume) {
-  const double R0 = std::sqrt(area / (4 * M_PI));
-  return volume / (4.0 / 3.0 * M_PI * R0 * R0 * R0);
 }
 
 ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing) {
@@ -180,4 +167,4 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
   return m;
 }
 
-}  // namespace rbc::geometry
+}  // namespace rbc::analysis

@@ -1,4 +1,4 @@
-#include "geometry/shape_class.h"
+#include "analysis/shape_class.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -6,10 +6,14 @@
 #include <numeric>
 #include <vector>
 
+#include "analysis/shape_measures.h"
 #include "geometry/geometry.h"
-#include "geometry/measures.h"
 
-namespace rbc::geometry {
+namespace rbc::analysis {
+
+using geometry::Geometry;
+using geometry::reduced_volume;
+
 namespace {
 
 using Eigen::Vector3d;
@@ -55,7 +59,7 @@ std::vector<Region> regions(const Adjacency& adj, const std::vector<char>& in) {
 
 ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   Geometry g(m);
-  g.update(x, kAngles | kVolume);
+  g.update(x, geometry::kAngles | geometry::kVolume);
   const int nv = m.num_vertices();
   const double A = g.total_area(), R = std::sqrt(A / (4 * M_PI));
   ShapeClass c;
@@ -210,4 +214,4 @@ std::string describe(const ShapeClass& c) {
   return c.family + " (" + c.subclass + ")";
 }
 
-}  // namespace rbc::geometry
+}  // namespace rbc::analysis

@@ -11,7 +11,7 @@
 
 #include "mesh/tri_mesh.h"
 
-namespace rbc::geometry {
+namespace rbc::analysis {
 
 struct ShapeClass {
   std::string family;       // stomatocyte | discocyte | echinocyte | spherocyte | other
@@ -41,4 +41,4 @@ ShapeClass classify_shape(const mesh::TriMesh& mesh, std::span<const double> x);
 /// "S II", "D", "E IV": the subclass alone; "stomatocyte (S II)" for people.
 std::string describe(const ShapeClass& c);
 
-}  // namespace rbc::geometry
+}  // namespace rbc::analysis

@@ -1,0 +1,218 @@
+#pragma once
+// The two term templates: a law over the elements of a measure (ElementTermOf), or over one
+// global measure (GlobalTermOf). The registry (registry.cpp) instantiates them, one per property;
+// the element loop inside is monomorphic, so one virtual call per term per evaluation remains.
+#include <algorithm>
+#include <cmath>
+
+#include "energy/measures.h"
+#include "energy/term.h"
+#include "util/parallel.h"
+
+namespace rbc::energy {
+
+namespace detail {
+inline double usage(double d, double lo, double hi) {
+  if (d > 0 && std::isfinite(hi)) return d / hi;
+  if (d < 0 && std::isfinite(lo)) return d / lo;
+  return 0;
+}
+inline double law_lower(const Law& law) {
+  return std::visit([](const auto& l) { return l.lower(); }, law);
+}
+inline double law_upper(const Law& law) {
+  return std::visit([](const auto& l) { return l.upper(); }, law);
+}
+// Adds w ∇δ∇δᵀ over the vertices of one element's local gradient, lower blocks only.
+inline void add_outer(const LocalGradient& lg, double w, BlockSink& out) {
+  for (int a = 0; a < lg.count; ++a)
+    for (int b = 0; b < lg.count; ++b) {
+      if (lg.vertex[a] < lg.vertex[b]) continue;
+      double block[9];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) block[3 * i + j] = w * lg.value[3 * a + i] * lg.value[3 * b + j];
+      out.add(lg.vertex[a], lg.vertex[b], block);
+    }
+}
+}  // namespace detail
+
+template <class M>
+class ElementTermOf final : public Term {
+ public:
+  ElementTermOf(Property p, LawKind k, M measure, Law law, std::vector<double> weight)
+      : prop_(p), kind_(k), measure_(std::move(measure)), law_(std::move(law)), weight_(std::move(weight)) {}
+  Property property() const override { return prop_; }
+  LawKind law() const override { return kind_; }
+  unsigned needs() const override { return M::needs; }
+
+  double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
+    return std::visit([&](const auto& law) { return run(law, g, adj, violation); }, law_);
+  }
+
+  void vertex_energies(const Geometry& g, std::vector<double>& pv) const override {
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double u = weight(e) * energy::evaluate(law_, measure_.delta(g, e)).u;
+      if constexpr (M::on_faces) {
+        for (int v : g.mesh().faces()[e]) pv[v] += u / 3;
+      } else {
+        pv[g.mesh().edges()[e].v1] += u / 2;
+        pv[g.mesh().edges()[e].v2] += u / 2;
+      }
+    }
+  }
+
+  void gauss_newton(const Geometry& g, BlockSink& out) const override {
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double w = weight(e) * std::max(0.0, energy::evaluate(law_, measure_.delta(g, e)).d2u);
+      if (w == 0) continue;
+      LocalGradient lg;
+      LocalGradientSink sink{g, lg};
+      measure_.chain(g, e, 1.0, sink);
+      detail::add_outer(lg, w, out);
+    }
+  }
+
+  LimitUsage limit_usage(const Geometry& g) const override {
+    LimitUsage u;
+    const double lo = detail::law_lower(law_), hi = detail::law_upper(law_);
+    for (int e = 0; e < measure_.count(); ++e) {
+      const double f = detail::usage(measure_.delta(g, e), lo, hi);
+      if (f > u.fraction) u = {f, e};
+    }
+    return u;
+  }
+
+ private:
+  // Each element writes only its own adjoint entries, so the loop may run in parallel; an
+  // element past a limit makes the sum +inf, and the first such element is then named.
+  template <class L>
+  double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
+    const double energy = parallel::sum(measure_.count(), g.parallel(), [&](int e) {
+      const LawValue v = law(measure_.delta(g, e));
+      if (!std::isfinite(v.u)) return kInf;
+      const double w = weight(e);
+      if (adj) {
+        AdjointSink sink{*adj};
+        measure_.chain(g, e, w * v.du, sink);
+      }
+      return w * v.u;
+    });
+    if (std::isfinite(energy)) return energy;
+    for (int e = 0; e < measure_.count(); ++e)
+      if (const double d = measure_.delta(g, e); !std::isfinite(law(d).u)) {
+        if (violation) *violation = {name(), e, d, law.lower(), law.upper()};
+        break;
+      }
+    return kInf;
+  }
+
+  double weight(int e) const { return weight_.empty() ? 1.0 : weight_[e]; }
+
+  Property prop_;
+  LawKind kind_;
+  M measure_;
+  Law law_;
+  std::vector<double> weight_;  // empty: all 1
+};
+
+/// A global measure struct of measures.h (value, chain) behind the GlobalMeasure interface.
+template <class M>
+class GlobalMeasureOf final : public GlobalMeasure {
+ public:
+  GlobalMeasureOf(Property p, M m) : prop_(p), m_(std::move(m)) {}
+  Property property() const override { return prop_; }
+  unsigned needs() const override { return M::needs; }
+  double value(const Geometry& g) const override { return m_.value(g); }
+  void gradient(const Geometry& g, std::span<double> out) const override {
+    Adjoint adj;
+    adj.reset(g.mesh());
+    AdjointSink sink{adj};
+    m_.chain(g, 1.0, sink);
+    std::fill(out.begin(), out.end(), 0.0);
+    g.backprop(adj, out);
+  }
+  const M& get() const { return m_; }
+
+ private:
+  Property prop_;
+  M m_;
+};
+
+template <class M>
+class GlobalTermOf final : public GlobalTerm {
+ public:
+  GlobalTermOf(Property p, LawKind k, M measure, Law law, double target, double norm)
+      : kind_(k), measure_(p, std::move(measure)), law_(std::move(law)), target_(target), norm_(norm) {}
+  Property property() const override { return measure_.property(); }
+  LawKind law() const override { return kind_; }
+  unsigned needs() const override { return M::needs; }
+  const GlobalMeasure& measure() const override { return measure_; }
+
+  double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
+    const double d = delta(g);
+    const LawValue v = energy::evaluate(law_, d);
+    if (!std::isfinite(v.u)) {
+      if (violation) *violation = {name(), -1, d, detail::law_lower(law_), detail::law_upper(law_)};
+      return kInf;
+    }
+    if (adj) {
+      AdjointSink sink{*adj};
+      measure_.get().chain(g, v.du / norm_, sink);
+    }
+    return v.u;
+  }
+
+  LimitUsage limit_usage(const Geometry& g) const override {
+    return {detail::usage(delta(g), detail::law_lower(law_), detail::law_upper(law_)), -1};
+  }
+
+  void vertex_energies(const Geometry& g, std::vector<double>& pv) const override {
+    const double u = energy::evaluate(law_, delta(g)).u, A = g.total_area();
+    for (int t = 0; t < g.mesh().num_faces(); ++t)
+      for (int v : g.mesh().faces()[t]) pv[v] += u * g.area(t) / (3 * A);
+  }
+
+  double rank_one(const Geometry& g, std::span<double> u) const override {
+    measure_.gradient(g, u);
+    for (double& v : u) v /= norm_;
+    return std::max(0.0, energy::evaluate(law_, delta(g)).d2u);
+  }
+
+  // The smoothed |θ| of the DIAD measure adds U′·D0 l_j |θ_j|″_ϵ ∇θ_j∇θ_jᵀ per edge to ∇²U: large
+  // (∝ 1/ϵ) near θ = 0 and positive where ΔA′ > ΔA0′. Its positive part goes into the blocks.
+  void gauss_newton(const Geometry& g, BlockSink& out) const override {
+    if constexpr (requires(const M& m) { m.eps; }) {
+      const M& m = measure_.get();
+      if (m.eps <= 0) return;
+      const double c = energy::evaluate(law_, delta(g)).du / norm_;
+      if (c <= 0) return;
+      for (int j = 0; j < g.mesh().num_edges(); ++j) {
+        const double t = g.angle(j), e2 = m.eps * m.eps;
+        const double w = c * m.D0 * g.length(j) * e2 / std::pow(t * t + e2, 1.5);
+        if (w < 1e-12) continue;
+        LocalGradient lg;
+        LocalGradientSink sink{g, lg};
+        sink.angle(j, 1.0);
+        detail::add_outer(lg, w, out);
+      }
+    }
+  }
+
+  LawValue law_of_measure(double q) const override {
+    const LawValue v = energy::evaluate(law_, (q - target_) / norm_);
+    return {v.u, v.du / norm_, v.d2u / (norm_ * norm_)};
+  }
+  double kink_width() const override {
+    if constexpr (requires(const M& m) { m.eps; }) return measure_.get().eps;
+    return -1;
+  }
+
+ private:
+  double delta(const Geometry& g) const { return (measure_.value(g) - target_) / norm_; }
+  LawKind kind_;
+  GlobalMeasureOf<M> measure_;
+  Law law_;
+  double target_, norm_;
+};
+
+}  // namespace rbc::energy

@@ -1,0 +1,87 @@
+#pragma once
+// The solver options: one struct, read by every solver and filled by the config schema, which is
+// built from describe_options() below. A new option is a field here, one line in
+// describe_options(), and its use in a solver.
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "util/units.h"
+
+namespace rbc::solver {
+
+enum class Method { Lbfgs, Nlopt, Ipopt, Verlet };
+/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
+/// 3·#V Gauss–Newton matrix.
+enum class PreconditionerKind { Vertex, Full };
+
+struct Options {
+  Method method = Method::Lbfgs;
+  double gtol = 3e-4;  // ε/µm: stop when ‖∇U‖∞ ≤ gtol
+  long max_evaluations = 200000;
+  int memory = 10;                // L-BFGS curvature pairs
+  long checkpoint_every = 10000;  // iterations (verlet: steps) between checkpoints; 0: only the final one
+  int precondition_every = 20;    // iterations between preconditioner rebuilds
+  double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
+  PreconditionerKind preconditioner = PreconditionerKind::Vertex;
+  bool constrain_delta_a = false;  // ipopt: ΔA = ΔA0 as a hard constraint too
+  bool ipopt_warm_start = true;    // ipopt: start from the L-BFGS penalty equilibrium
+  int target_stages = -1;          // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
+  double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
+
+  /// History rows every this many iterations (verlet: steps, whose rows would otherwise dominate).
+  int record_every() const { return method == Method::Verlet ? 100 : 1; }
+};
+
+inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {
+    {"lbfgs", Method::Lbfgs}, {"nlopt", Method::Nlopt}, {"ipopt", Method::Ipopt}, {"verlet", Method::Verlet}};
+inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
+    {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
+
+inline std::string_view method_name(Method m) {
+  for (const auto& [name, value] : kMethodNames)
+    if (value == m) return name;
+  return "?";
+}
+
+/// Calls the visitor once per configurable option with its config key, documentation, unit,
+/// range and a pointer to the member: v.real(key, doc, dim, &Options::x, lo, hi, open_lo),
+/// v.integer(key, doc, &Options::n, lo, hi), v.boolean(key, doc, &Options::b),
+/// v.choice(key, doc, &Options::e, names).
+template <class Visitor>
+void describe_options(Visitor& v) {
+  using units::Dim;
+  constexpr double big = 1e300;
+  v.choice("solver.method", "minimiser (lbfgs: preconditioned L-BFGS) or the damped dynamics (verlet)",
+           &Options::method, kMethodNames);
+  v.real("solver.gtol", "stop when the largest gradient component ‖∇U‖∞ is at most this", Dim::Force, &Options::gtol, 0,
+         big, true);
+  v.integer("solver.max_evaluations", "give up (not converged) after this many energy evaluations",
+            &Options::max_evaluations, 1, 1000000000);
+  v.integer("solver.memory", "L-BFGS history length", &Options::memory, 1, 100);
+  v.integer("solver.checkpoint_every",
+            "iterations (verlet: steps) between checkpoints in the run folder, for run --resume; 0: only the final one",
+            &Options::checkpoint_every, 0, 1000000000);
+  v.integer("solver.precondition_every", "iterations between preconditioner rebuilds", &Options::precondition_every, 1,
+            100000);
+  v.real("solver.sigma", "shift σ of the Gauss–Newton preconditioner (P = GN + σI)", Dim::Stiffness, &Options::sigma, 0,
+         big, true);
+  v.choice("solver.preconditioner",
+           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap) or full",
+           &Options::preconditioner, kPreconditionerNames);
+  v.boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
+            &Options::constrain_delta_a);
+  v.boolean("solver.ipopt_warm_start",
+            "ipopt: first find the penalty equilibrium by lbfgs, then hold A and V exactly (much faster)",
+            &Options::ipopt_warm_start);
+  v.integer("solver.target_stages",
+            "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged only for starts "
+            "far from the stress-free reference, <= 15 % in V and 25 % in dA0, dA0_prime per stage; 0: never)",
+            &Options::target_stages, -1, 100);
+  v.real("dynamics.dt", "verlet time step", Dim::Time, &Options::dt, 0, big, true);
+  v.real("dynamics.mass", "verlet particle mass", Dim::Mass, &Options::mass, 0, big, true);
+  v.real("dynamics.damping", "verlet drag coefficient μ (docs/model.md §7)", Dim::Damping, &Options::damping, 0, big);
+  v.real("dynamics.t_max", "verlet: give up after this much time", Dim::Time, &Options::t_max, 0, big, true);
+}
+
+}  // namespace rbc::solver

@@ -1,0 +1,84 @@
+#include "solver/problem.h"
+
+#include <algorithm>
+
+namespace rbc::solver {
+
+Problem::Problem(energy::Model& model, std::vector<double> x0)
+    : model_(model), x_(std::move(x0)), geom_(model.mesh()) {}
+
+void Problem::set_x(std::vector<double> x) {
+  x_ = std::move(x);
+}
+
+const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vector<double>& grad, unsigned mask) {
+  grad.resize(x.size());
+  const bool repeat = have_last_ && last_has_grad_ && mask == last_mask_ && x.size() == last_x_.size() &&
+                      std::equal(x.begin(), x.end(), last_x_.begin());
+  if (repeat) {
+    std::copy(last_grad_.begin(), last_grad_.end(), grad.begin());
+    return last_;
+  }
+  ++evaluations_;
+  last_ = model_.evaluate_masked(x, grad, mask);
+  last_x_.assign(x.begin(), x.end());
+  last_grad_ = grad;
+  last_mask_ = mask;
+  have_last_ = last_has_grad_ = true;
+  return last_;
+}
+
+double Problem::energy(std::span<const double> x, unsigned mask) {
+  if (have_last_ && mask == last_mask_ && std::equal(x.begin(), x.end(), last_x_.begin(), last_x_.end()))
+    return last_.total;
+  ++evaluations_;
+  last_ = model_.evaluate_masked(x, {}, mask);
+  last_x_.assign(x.begin(), x.end());
+  last_mask_ = mask;
+  have_last_ = true;
+  last_has_grad_ = false;
+  return last_.total;
+}
+
+const geometry::Geometry& Problem::geometry_at(std::span<const double> x, unsigned needs) {
+  if (model_.geometry().current_at(x, needs)) return model_.geometry();
+  if (!geom_.current_at(x, needs)) geom_.update(x, needs);
+  return geom_;
+}
+
+Problem::WorstLimit Problem::worst_limit(std::span<const double> x) {
+  const geometry::Geometry& g = geometry_at(x, model_.needs() | geometry::kVolume);
+  WorstLimit w;
+  for (const auto& t : model_.terms()) {
+    const energy::LimitUsage u = t->limit_usage(g);
+    if (u.fraction > w.fraction) w = {u.fraction, t->name()};
+  }
+  return w;
+}
+
+double Problem::mean_length(std::span<const double> x) {
+  return geometry_at(x, geometry::kLengths).mean_length();
+}
+
+const energy::GlobalMeasure& Problem::global_measure(energy::Property p) {
+  for (const auto& m : measures_)
+    if (m->property() == p) return *m;
+  const energy::PropertyInfo& i = energy::info(p);
+  if (!i.make_measure) throw std::invalid_argument(std::string(i.key) + " is not a global property");
+  measures_.push_back(i.make_measure(model_.params()));
+  return *measures_.back();
+}
+
+double Problem::measure_value(const energy::GlobalMeasure& q, std::span<const double> x) {
+  return q.value(geometry_at(x, q.needs()));
+}
+
+void Problem::measure_gradient(const energy::GlobalMeasure& q, std::span<const double> x, std::span<double> out) {
+  q.gradient(geometry_at(x, q.needs()), out);
+}
+
+energy::Model::RankOnes Problem::gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask) {
+  return model_.gauss_newton(x, local, mask);
+}
+
+}  // namespace rbc::solver

@@ -1,0 +1,74 @@
+#pragma once
+// The problem every solver works on: one model on flat 3·#V coordinates. It owns the current
+// point, counts every energy evaluation, keeps the last one (a repeat at the same point is free
+// and not counted), answers geometric questions at any point from the geometry already computed
+// there when it can, and offers the global measures both as penalty terms of the energy and as
+// constraints (Ipopt holds A and V fixed through the same measures the penalty terms use).
+// lbfgs, nlopt, ipopt and verlet, the preconditioner and the target stages call nothing else.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "energy/model.h"
+
+namespace rbc::solver {
+
+class Problem {
+ public:
+  /// Starts at x0. The model must outlive the problem.
+  Problem(energy::Model& model, std::vector<double> x0);
+
+  const energy::Model& model() const { return model_; }
+  const mesh::TriMesh& mesh() const { return model_.mesh(); }
+  const energy::ModelParams& params() const { return model_.params(); }
+  int dimension() const { return model_.dimension(); }
+
+  /// The current point: the start until a solver moves it.
+  const std::vector<double>& x() const { return x_; }
+  void set_x(std::vector<double> x);
+
+  /// U at x over the terms in `mask` (bit i: model().terms()[i]); ∇U into grad (resized to 3·#V)
+  /// unless want_gradient is false. Counted, except a repeat of the last evaluation.
+  const energy::Evaluation& evaluate(std::span<const double> x, std::vector<double>& grad, unsigned mask = ~0u);
+  /// U alone.
+  double energy(std::span<const double> x, unsigned mask = ~0u);
+  long evaluations() const { return evaluations_; }
+  /// Counts evaluations made on another problem (a target stage, a resumed run's past) into this one.
+  void add_evaluations(long n) { evaluations_ += n; }
+
+  /// The geometry at x with at least the quantities in `needs` (geometry::Needs bits).
+  const geometry::Geometry& geometry_at(std::span<const double> x, unsigned needs);
+  /// The element or global property closest to a limit at x (largest δ/limit over every term).
+  struct WorstLimit {
+    double fraction = 0;
+    std::string term;
+  };
+  WorstLimit worst_limit(std::span<const double> x);
+  /// Mean edge length l̄ at x.
+  double mean_length(std::span<const double> x);
+
+  /// A global measure Q (A, V, ΔA, ΔA′), whether or not its term is on, and its value and
+  /// gradient at x: the constraints of a constrained formulation.
+  const energy::GlobalMeasure& global_measure(energy::Property p);
+  double measure_value(const energy::GlobalMeasure& q, std::span<const double> x);
+  void measure_gradient(const energy::GlobalMeasure& q, std::span<const double> x, std::span<double> out);
+
+  /// The Gauss–Newton approximation of ∇²U at x (energy::Model::gauss_newton): shared by the
+  /// L-BFGS preconditioner and Ipopt's Hessian.
+  energy::Model::RankOnes gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
+
+ private:
+  energy::Model& model_;
+  std::vector<double> x_;
+  long evaluations_ = 0;
+  // The last evaluation.
+  std::vector<double> last_x_, last_grad_;
+  unsigned last_mask_ = 0;
+  bool have_last_ = false, last_has_grad_ = false;
+  energy::Evaluation last_;
+  geometry::Geometry geom_;  // for points the model's own geometry is not at
+  std::vector<std::unique_ptr<energy::GlobalMeasure>> measures_;
+};
+
+}  // namespace rbc::solver
