@@ -72,7 +72,7 @@ rbc_cli_refuses(nan_mesh "nan.off:4: non-finite vertex coordinate" "${RBC}|mesh;
 rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|mesh;check|${D}/degenerate.off")
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
 
-# Short cases of the extremes matrix (tools/extremes), under their own label.
+# Short cases of the extremes matrix (tools/studies/extremes), under their own label.
 add_test(NAME extremes.short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh ${RBC} ${C}/discocyte.toml)
 set_tests_properties(extremes.short PROPERTIES PASS_REGULAR_EXPRESSION "cases ended cleanly" LABELS "extremes")
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Short cases of the extremes matrix (tools/extremes runs the whole of it): stiff and soft
+# Short cases of the extremes matrix (tools/studies/extremes runs the whole of it): stiff and soft
 # moduli, n = 1 and 4, hard shapes, at level 3 with lbfgs. Each must end converged (exit 0) or
 # report why not (exit 3), with no NaN/inf in its summary and its final state inside 98 % of
 # every limit.

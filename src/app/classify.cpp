@@ -3,7 +3,7 @@
 
 #include "analysis/shape_class.h"
 #include "app/commands.h"
-#include "app/run_output.h"
+#include "io/run_folder.h"
 #include "mesh/mesh_io.h"
 
 namespace rbc::app {
@@ -12,7 +12,7 @@ int classify(const std::string& mesh_file, bool json) {
   const mesh::Surface s = mesh::read_mesh(mesh_file);
   const analysis::ShapeClass c = analysis::classify_shape(s.mesh, s.x);
   if (json) {
-    std::printf("%s\n", shape_json(c).dump(2).c_str());
+    std::printf("%s\n", io::shape_json(c).dump(2).c_str());
     return kOk;
   }
   std::printf("%s: %s\n", mesh_file.c_str(), analysis::describe(c).c_str());

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <memory>
 
-#include "app/checkpoint_file.h"
-#include "app/run_output.h"
+#include "io/checkpoint_file.h"
+#include "io/run_folder.h"
 #include "app/scene_input.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -18,6 +18,12 @@
 
 namespace rbc::app {
 namespace {
+
+// Exit code of a run: 0 converged, 3 not converged, 4 interrupted.
+int run_exit_code(const solver::Result& r) {
+  if (r.stop_reason == "interrupted") return kInterrupted;
+  return r.converged ? kOk : kNotConverged;
+}
 
 // A solver named on the command line (CLI11 has checked it is one of the names).
 solver::Method parse_method(const std::string& name) {
@@ -105,7 +111,7 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   const int vertices = ex.meshes->reference.mesh.num_vertices();
   solver::Checkpoint resumed;
   if (!a.resume.empty()) {
-    resumed = read_checkpoint(a.resume + "/checkpoint.bin", vertices);
+    resumed = io::read_checkpoint(a.resume + "/checkpoint.bin", vertices);
     if (resumed.method != solver::method_name(o.method))
       throw InputError(a.resume + "/checkpoint.bin: written by solver '" + resumed.method + "', the config names '" +
                        std::string(solver::method_name(o.method)) + "'");
@@ -114,7 +120,7 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   }
   std::filesystem::create_directories(dir);
   hooks.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
-    write_checkpoint(path, c, vertices);
+    io::write_checkpoint(path, c, vertices);
   };
   const auto& ref = ex.meshes->reference;
   // A start outside a barrier limit is refused: the pure laws must be finite there.
@@ -147,9 +153,9 @@ void print_outcome(const solver::Result& r, const std::string& dir) {
 
 int run(const RunArgs& a) {
   std::string dir = a.resume;
-  if (dir.empty()) dir = run_folder(load(a.scene), a.out);
+  if (dir.empty()) dir = io::run_folder(load(a.scene), a.out);
   Execution ex = execute(a, a.solver, dir);
-  write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
+  io::write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
   if (!a.quiet) print_outcome(ex.result, dir);
   return run_exit_code(ex.result);
 }
@@ -178,11 +184,11 @@ int compare(const CompareArgs& a) {
   std::vector<Execution> runs;
   std::vector<nlohmann::json> summaries;
   const config::Scene s = load(a.run.scene);
-  const std::string base = run_folder(s, a.run.out);
+  const std::string base = io::run_folder(s, a.run.out);
   for (const std::string& method : {a.first, a.second}) {
     runs.push_back(execute(a.run, method, base + "/" + method));
     summaries.push_back(
-        write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
+        io::write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
     if (interrupt_requested()) return kInterrupted;
   }
   const auto [rms, worst] = aligned_distance(runs[0].result.x, runs[1].result.x);

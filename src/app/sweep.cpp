@@ -16,8 +16,8 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "app/run_output.h"
-#include "app/sweep_results.h"
+#include "io/run_folder.h"
+#include "io/results_csv.h"
 #include "config/study.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -47,7 +47,7 @@ bool budget_raised(const nlohmann::json& s, const config::StudyCase& c, const fs
 
 // A run that stopped before its end (interrupted, or killed) and can continue from its checkpoint.
 bool resumable(const fs::path& dir) {
-  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") && !finished(read_summary(dir.string()));
+  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") && !finished(io::read_summary(dir.string()));
 }
 
 std::string last_line(const fs::path& file) {
@@ -98,7 +98,7 @@ std::string toml_string(const std::string& s) {
 
 int sweep(const SweepArgs& a) {
   const config::Study st = config::load_study(a.study);
-  const fs::path dir = output_folder(st.name, st.output_dir, a.out);
+  const fs::path dir = io::output_folder(st.name, st.output_dir, a.out);
   const fs::path cases = dir / "cases";
   fs::create_directories(cases);
   {
@@ -110,19 +110,19 @@ int sweep(const SweepArgs& a) {
   const std::string exe = self_executable();
   const int jobs = a.jobs > 0 ? a.jobs : st.jobs;
   const std::size_t n = st.cases.size();
-  std::vector<CaseOutcome> out(n);
+  std::vector<io::CaseOutcome> out(n);
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < n; ++i) index[st.cases[i].name] = i;
 
   std::size_t skipped = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const fs::path cdir = cases / st.cases[i].name;
-    const nlohmann::json s = read_summary(cdir.string());
+    const nlohmann::json s = io::read_summary(cdir.string());
     if (finished(s) && !budget_raised(s, st.cases[i], cdir))
       out[i].state = "done", out[i].note = "from an earlier sweep", ++skipped;
   }
   const std::string results = (dir / "results.csv").string();
-  write_results(results, st, cases.string(), out);
+  io::write_results(results, st, cases.string(), out);
   if (!a.quiet)
     std::fprintf(stderr, "sweep %s: %zu cases, %zu already finished, %d at a time; results in %s\n", st.name.c_str(), n,
                  skipped, jobs, results.c_str());
@@ -147,13 +147,13 @@ int sweep(const SweepArgs& a) {
       if (resumable(cdir)) {
         args.insert(args.end(), {"--resume", cdir.string()});
         out[i].note = "resumed";
-      } else if (budget_raised(read_summary(cdir.string()), c, cdir)) {
+      } else if (budget_raised(io::read_summary(cdir.string()), c, cdir)) {
         args.insert(args.end(), {"--resume", cdir.string(), "--set", "solver.max_evaluations=" + budget_of(c)});
         out[i].note = "resumed with a larger budget";
       } else {
         std::string start;
         if (!c.start_from.empty()) {
-          const CaseOutcome& dep = out[index.at(c.start_from)];
+          const io::CaseOutcome& dep = out[index.at(c.start_from)];
           if (dep.state == "pending" || dep.state == "running") continue;
           start = (cases / c.start_from / "final.ply").string();
           if (dep.state != "done" || !fs::exists(start)) {
@@ -185,9 +185,9 @@ int sweep(const SweepArgs& a) {
     const std::size_t i = it->second;
     running.erase(it);
     const fs::path cdir = cases / st.cases[i].name;
-    CaseOutcome& o = out[i];
+    io::CaseOutcome& o = out[i];
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    const nlohmann::json s = read_summary(cdir.string());
+    const nlohmann::json s = io::read_summary(cdir.string());
     if (finished(s)) {
       o.state = "done";
     } else if (o.exit_code == kInterrupted || (s.is_object() && resumable(cdir))) {
@@ -198,7 +198,7 @@ int sweep(const SweepArgs& a) {
           WIFSIGNALED(status) ? "crashed with signal " + std::to_string(WTERMSIG(status)) : last_line(cdir / "log.txt");
     }
     ++completed;
-    write_results(results, st, cases.string(), out);
+    io::write_results(results, st, cases.string(), out);
     if (!a.quiet) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "[%zu/%zu] %s: %s", completed, n, st.cases[i].name.c_str(),
@@ -212,11 +212,11 @@ int sweep(const SweepArgs& a) {
   }
   for (std::size_t i = 0; i < n; ++i)
     if (out[i].state == "pending") out[i].state = interrupted ? "interrupted" : "skipped";
-  write_results(results, st, cases.string(), out);
+  io::write_results(results, st, cases.string(), out);
 
   int not_converged = 0, failed = 0, left = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const nlohmann::json s = read_summary((cases / st.cases[i].name).string());
+    const nlohmann::json s = io::read_summary((cases / st.cases[i].name).string());
     if (out[i].state == "done" && !s.value("converged", false)) ++not_converged;
     if (out[i].state == "failed" || out[i].state == "skipped") ++failed;
     if (out[i].state == "interrupted") ++left;

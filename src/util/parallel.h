@@ -21,7 +21,7 @@ namespace rbc::parallel {
 inline constexpr int kBlock = 2048;
 
 /// Vertex count from which a mesh's loops run on several threads (when built with OpenMP and
-/// more than one thread is available). Below it the serial loops are faster (tools/bench_speed).
+/// more than one thread is available). Below it the serial loops are faster (tools/bench/speed).
 inline constexpr int kThresholdVertices = 10000;
 
 inline int max_threads() {

@@ -1,7 +1,7 @@
 // Microbenchmarks of the hot path (issue: speed): energy and energy + gradient of each term and
 // of the whole classic and nonlinear models, the preconditioner build and apply, at icosphere
 // levels 3–6 (642 … 40962 vertices). Each reports the cost per vertex (counter ns_per_vertex),
-// so linear scaling shows as a flat counter. Not a test: tools/bench_speed turns the output into
+// so linear scaling shows as a flat counter. Not a test: tools/bench/speed turns the output into
 // the target table and the cost-vs-vertices slope.
 #include <benchmark/benchmark.h>
 

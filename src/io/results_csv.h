@@ -7,7 +7,7 @@
 
 #include "config/study.h"
 
-namespace rbc::app {
+namespace rbc::io {
 
 /// What the sweep knows of a case beyond its folder.
 struct CaseOutcome {
@@ -23,4 +23,4 @@ nlohmann::json read_summary(const std::string& run_dir);
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,
                    const std::vector<CaseOutcome>& outcomes);
 
-}  // namespace rbc::app
+}  // namespace rbc::io

@@ -1,4 +1,4 @@
-#include "app/sweep_results.h"
+#include "io/results_csv.h"
 
 #include <filesystem>
 #include <fstream>
@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "analysis/shape_class.h"
-#include "app/run_output.h"
+#include "io/run_folder.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
 #include "util/version.h"
 
-namespace rbc::app {
+namespace rbc::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -124,4 +124,4 @@ void write_results(const std::string& path, const config::Study& study, const st
   write_file_atomic(path, out.str());
 }
 
-}  // namespace rbc::app
+}  // namespace rbc::io

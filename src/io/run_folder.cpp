@@ -1,4 +1,4 @@
-#include "app/run_output.h"
+#include "io/run_folder.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -6,13 +6,12 @@
 #include <sstream>
 
 #include "analysis/shape_measures.h"
-#include "app/commands.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
 #include "util/version.h"
 
-namespace rbc::app {
+namespace rbc::io {
 namespace fs = std::filesystem;
 
 std::string run_folder(const config::Scene& s, const std::string& out_option) {
@@ -159,7 +158,7 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
   nlohmann::json summary = summary_json(s, model, r);
   if (plot) {
     // The picture is a convenience: a missing matplotlib must not fail a converged run.
-    const std::string cmd = "/usr/bin/python3 '" + std::string(RBC_SOURCE_DIR) + "/tools/plot_shape.py' '" +
+    const std::string cmd = "/usr/bin/python3 '" + std::string(RBC_SOURCE_DIR) + "/tools/figures/plot_shape.py' '" +
                             (d / "final.vtp").string() + "' '" + (d / "shape.png").string() + "' > /dev/null 2>&1";
     summary["picture"] =
         std::system(cmd.c_str()) == 0 ? "shape.png" : "not made (needs /usr/bin/python3 with matplotlib)";
@@ -168,9 +167,4 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
   return summary;
 }
 
-int run_exit_code(const solver::Result& r) {
-  if (r.stop_reason == "interrupted") return kInterrupted;
-  return r.converged ? kOk : kNotConverged;
-}
-
-}  // namespace rbc::app
+}  // namespace rbc::io

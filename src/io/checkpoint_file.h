@@ -6,10 +6,10 @@
 
 #include "solver/solver.h"
 
-namespace rbc::app {
+namespace rbc::io {
 
 void write_checkpoint(const std::string& path, const solver::Checkpoint& c, int vertices);
 /// Throws InputError naming the file if it is missing, truncated, or for another vertex count.
 solver::Checkpoint read_checkpoint(const std::string& path, int vertices);
 
-}  // namespace rbc::app
+}  // namespace rbc::io

@@ -1,4 +1,4 @@
-#include "app/checkpoint_file.h"
+#include "io/checkpoint_file.h"
 
 #include <cstring>
 #include <fstream>
@@ -9,7 +9,7 @@
 #include "util/error.h"
 #include "util/version.h"
 
-namespace rbc::app {
+namespace rbc::io {
 namespace {
 
 constexpr const char* kMagic = "rbcshape checkpoint 1";
@@ -78,4 +78,4 @@ solver::Checkpoint read_checkpoint(const std::string& path, int vertices) {
   return c;
 }
 
-}  // namespace rbc::app
+}  // namespace rbc::io

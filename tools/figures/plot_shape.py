@@ -2,7 +2,7 @@
 """Draws a final shape coloured by curvature (side and top views; blue negative, red positive,
 like the paper's Fig. 8) from a run's final.vtp.
 
-Usage: tools/plot_shape.py final.vtp shape.png
+Usage: tools/figures/plot_shape.py final.vtp shape.png
 """
 import os
 import sys

@@ -9,7 +9,7 @@
 #include "energy/model.h"
 #include "solver/solver.h"
 
-namespace rbc::app {
+namespace rbc::io {
 
 /// Where a run writes: --out, else output.dir, else out/<name> under the current directory,
 /// unless that is inside rbcshape's source tree (then ${TMPDIR:-/tmp}/rbcshape/<name>).
@@ -28,7 +28,5 @@ nlohmann::json shape_json(const analysis::ShapeClass& c);
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
                          bool plot, const std::string& earlier_history = "");
 
-/// Exit code of a run: 0 converged, 3 not converged, 4 interrupted.
-int run_exit_code(const solver::Result& r);
 
-}  // namespace rbc::app
+}  // namespace rbc::io
