@@ -3,7 +3,7 @@
 # continues with `run --resume DIR` and ends where the uninterrupted run ends. Verlet's checkpoint
 # is its whole state, so the energy must agree to 1e-12 relative. L-BFGS restarts its curvature
 # memory, so it lands on the same equilibrium, not on the same bits: among the nearly degenerate
-# minima (MINIMISER_PROBE §5) energy and observables agree to 5e-3 (measured at level 3: energy
+# minima energy and observables agree to 5e-3 (measured at level 3: energy
 # 1.6e-3, ΔA′ 1.9e-3 apart).
 set -eu
 exe="$1"; scene="$2"

@@ -5,7 +5,7 @@
 
 namespace rbc::test {
 
-/// SFS of MODEL §2 at `level`, plus a perturbed copy (uniform noise of `noise` µm, fixed seed).
+/// SFS of docs/model.md §2 at `level`, plus a perturbed copy (uniform noise of `noise` µm, fixed seed).
 struct PerturbedSfs {
   mesh::Surface sfs;
   std::vector<double> x;

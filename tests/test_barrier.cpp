@@ -10,7 +10,7 @@ using rbc::energy::BarrierLaw;
 
 namespace {
 
-// The seven limit sets of the default model (MODEL §5.4): spring, bending, areas, volume, DDAD, DIAD.
+// The seven limit sets of the default model (docs/model.md §5.4): spring, bending, areas, volume, DDAD, DIAD.
 const std::vector<std::pair<double, double>> kLimits = {{-0.8, 1.5},      {-2.5, 2.5},          {-0.96, 5.25},
                                                         {-0.992, 14.625}, {-1.1536e-3, 1.7e-2}, {-1.7575e-3, 2.59e-2}};
 

@@ -1,4 +1,4 @@
-// Coefficients of the default simulation set against MODEL §5.4 (computed there independently).
+// Coefficients of the default simulation set against docs/model.md §5.4 (computed there independently).
 // Table II itself is checked through the CLI (cli.table2, tests/check_table2.sh).
 #include <gtest/gtest.h>
 
@@ -59,7 +59,7 @@ TEST(Coefficients, HybridMovesOnlyTheDdadCoefficientWithTheStage) {
 
 TEST(Coefficients, Table2ConfigIsReadInSIUnits) {
   const auto s = rbc::config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/table2.toml");
-  EXPECT_NEAR(s.model.ks, 2.5e-6 / 4.142e-9, 1e-9);  // 603.57 ε/µm² (MODEL §1: "6.0e2")
+  EXPECT_NEAR(s.model.ks, 2.5e-6 / 4.142e-9, 1e-9);  // 603.57 ε/µm² (docs/model.md §1: "6.0e2")
   EXPECT_NEAR(s.model.kb, 2e-19 / 4.142e-21, 1e-9);  // 48.3 ε
   EXPECT_NEAR(s.model.kad, 7.5e-17 / 4.142e-21, 1e-6);
   EXPECT_NEAR(s.model.A0, 140, 1e-12);

@@ -1,4 +1,4 @@
-// The classic WLC–POW spring law (MODEL §4.1).
+// The classic WLC–POW spring law (docs/model.md §4.1).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kEpsJ = 4.142e-21;
 
-// MODEL §4.1 table: persistence lengths consistent with ks = 2.5e-6 N/m, l0 = 0.251 µm.
+// docs/model.md §4.1 table: persistence lengths consistent with ks = 2.5e-6 N/m, l0 = 0.251 µm.
 TEST(WlcPow, PersistenceLengthFromShearModulusMatchesModelTable) {
   const double ks = 2.5e-6 / (kEpsJ / 1e-12);  // ε/µm²
   struct Row {
@@ -34,7 +34,7 @@ TEST(WlcPow, RestAtReferenceAndLinearModulusIsFourOverRootThreeKsL0Squared) {
       const auto v = law(0.0);
       EXPECT_NEAR(v.u, 0.0, 1e-14);
       EXPECT_NEAR(v.du, 0.0, 1e-12);
-      // Energy of a spring of rest length l0 is l0 w(δ): K_s = l0 w''(0) = (4/√3) ks l0² (MODEL §4.1).
+      // Energy of a spring of rest length l0 is l0 w(δ): K_s = l0 w''(0) = (4/√3) ks l0² (docs/model.md §4.1).
       EXPECT_NEAR(l0 * v.d2u / (4 / std::sqrt(3.0) * ks * l0 * l0), 1.0, 1e-12);
     }
 }

@@ -1,4 +1,4 @@
-// Shape diagnostics (MODEL §3, §9): asphericity, diameter, thicknesses, averages.
+// Shape diagnostics (docs/model.md §3, §9): asphericity, diameter, thicknesses, averages.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +29,7 @@ TEST(Measures, SphereIsRoundAndHasReducedVolumeOne) {
 
 TEST(Measures, StressFreeSpheroidMatchesModel) {
   const auto m = measure(mesh::stress_free_spheroid(4, 140, 0.94));
-  EXPECT_NEAR(m.asphericity_gyration, 0.0647, 1e-4);  // MODEL §9
+  EXPECT_NEAR(m.asphericity_gyration, 0.0647, 1e-4);  // docs/model.md §9
   EXPECT_NEAR(m.asphericity_inertia, m.asphericity_gyration / 4, 1e-12);
   EXPECT_NEAR(m.reduced_volume, 0.9397, 1e-4);
   EXPECT_NEAR(m.diameter, 2 * 3.822692 * 1.000598, 1e-4);

@@ -42,7 +42,7 @@ TEST(StressFreeSpheroid, Level4MatchesModelSection2) {
   }
   EXPECT_NEAR(lmin, 0.166, 1e-3);
   EXPECT_NEAR(lmax, 0.316, 1e-3);
-  EXPECT_GT(tmin, 0.018);  // all hinges convex: MODEL §2 "all θ > 0 (0.019…0.080)"
+  EXPECT_GT(tmin, 0.018);  // all hinges convex: docs/model.md §2 "all θ > 0 (0.019…0.080)"
   EXPECT_LT(tmax, 0.081);
 }
 

@@ -104,7 +104,7 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
   const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   const Solved v = solve({"mesh.level=3", "solver.max_evaluations=100000"}, solver::Method::Verlet);
   EXPECT_TRUE(v.r.converged) << v.r.stop_reason << " " << v.r.message;
-  // Nearly degenerate minima (MINIMISER_PROBE §5): observables, not energies, must agree.
+  // Nearly degenerate minima: observables, not energies, must agree.
   for (auto [x, y] : {std::pair{a.m.area, v.m.area},
                       {a.m.volume, v.m.volume},
                       {a.m.delta_a, v.m.delta_a},
@@ -132,7 +132,7 @@ TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
 }
 
 // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume. DIAD smoothed: from a
-// sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (MODEL §6).
+// sphere ΔA′ > ΔA0′ and the exact |θ| pins edges (docs/model.md §6).
 const std::vector<std::string> kVesicle08 = {"mesh.source=sphere",       "mesh.level=3",
                                              "targets.V0=124.61",        "targets.dA0=0.1678",
                                              "targets.dA0_prime=0.1678", "model.diad_smoothing=1e-2",

@@ -1,5 +1,5 @@
 #pragma once
-// Whole-shape measures and diagnostics (MODEL §3, §9): the numbers a user compares with the
+// Whole-shape measures and diagnostics (docs/model.md §3, §9): the numbers a user compares with the
 // paper (A, V, v, ΔA, ΔA′, l̄, ā, m̄, asphericity, diameter, thicknesses).
 #include <span>
 

@@ -214,7 +214,7 @@ int compare(const CompareArgs& a) {
   std::printf("%-22s %16.3f %16.3f %12.1f×\n", "wall time [s]", runs[0].result.wall_time, runs[1].result.wall_time,
               runs[1].result.wall_time / std::max(runs[0].result.wall_time, 1e-9));
   std::printf("shape distance after rigid alignment: RMS %.2f nm, max %.2f nm\n", rms * 1e3, worst * 1e3);
-  // The landscape has many nearly degenerate minima (MINIMISER_PROBE §5): sameness is judged by
+  // The landscape has many nearly degenerate minima: sameness is judged by
   // observables and shape distance, never bit-wise.
   const bool same = worst_rel <= 1e-3 && worst_thickness <= 0.010 && rms <= 0.010;
   std::printf(

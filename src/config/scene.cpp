@@ -297,15 +297,15 @@ const std::vector<Entry>& schema() {
         integer("model.n", "power n̂ of the nonlinear law (Eq. 17)", REF(model.n), 1, 12),
         choice<References>("model.references",
                            "per-element reference lengths/areas: each element's own in the stress-free mesh, or "
-                           "the representative l0, a0 for all (MODEL §2)",
+                           "the representative l0, a0 for all (docs/model.md §2)",
                            REF(model.references),
                            {{"stress_free", References::StressFree}, {"uniform", References::Uniform}}),
         choice<BendingScale>("model.bending_scale",
-                             "bending reading (MODEL §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
+                             "bending reading (docs/model.md §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
         choice<AdeKhat>("model.ade_khat",
-                        "ADE coefficients k̂ (MODEL §10): fixed at the limits of the reference targets ade_khat_dA0* "
+                        "ADE coefficients k̂ (docs/model.md §10): fixed at the limits of the reference targets ade_khat_dA0* "
                         "(default: the discocyte's), Eq. 28 with "
                         "this scene's limits, or hybrid (DDAD per stage, DIAD from the discocyte)",
                         REF(model.ade_khat),
@@ -326,7 +326,7 @@ const std::vector<Entry>& schema() {
         real("model.a0", "representative triangle area (coefficient formulas, uniform references)", Dim::Area,
              REF(model.a0), 0, big, true),
         real("model.m0", "spontaneous edge curvature", Dim::Curvature, REF(model.m0), -big, big),
-        real("model.diad_smoothing", "ϵ in |θ| ≈ √(θ²+ϵ²) − ϵ for the DIAD term, rad; 0 = exact (MODEL §6)", Dim::None,
+        real("model.diad_smoothing", "ϵ in |θ| ≈ √(θ²+ϵ²) − ϵ for the DIAD term, rad; 0 = exact (docs/model.md §6)", Dim::None,
              REF(model.diad_smoothing), 0, 1),
         real("model.continuation",
              "fraction of each barrier limit beyond which the line-search form is the C² quadratic continuation",
@@ -514,7 +514,7 @@ Scene default_scene(const std::vector<std::string>& overrides) {
 std::string to_toml(const Scene& s, bool with_docs) {
   std::ostringstream out;
   out << "# rbcshape " << kVersion << " (" << kGitDescribe << ")\n";
-  out << (with_docs ? "# Default scene: the paper's default parameter set (Table III bold values, MODEL §1.1).\n"
+  out << (with_docs ? "# Default scene: the paper's default parameter set (Table III bold values, docs/model.md §1.1).\n"
                       "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"
                     : "# Resolved scene, every value in simulation units (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).\n");
   std::string section;

@@ -57,7 +57,7 @@ struct Scene {
 /// Reads a scene; `overrides` are "key=value" pairs applied on top of the file (value in TOML
 /// syntax, or a bare word taken as a string). Throws InputError "file:line: key: what".
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
-/// The defaults (MODEL §1.1, Table III bold values), with overrides applied.
+/// The defaults (docs/model.md §1.1, Table III bold values), with overrides applied.
 Scene default_scene(const std::vector<std::string>& overrides = {});
 
 /// The scene as TOML in simulation units. With docs: every key commented with meaning, unit and

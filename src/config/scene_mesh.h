@@ -8,7 +8,7 @@
 namespace rbc::config {
 
 struct SceneMeshes {
-  mesh::Surface reference;    // defines per-element references (MODEL §2)
+  mesh::Surface reference;    // defines per-element references (docs/model.md §2)
   std::vector<double> start;  // initial coordinates, same connectivity
 };
 

@@ -1,14 +1,14 @@
 #pragma once
-// The nonlinear force law of Tan's model (MODEL.md §5.1, Eq. 17) in units of k̂:
+// The nonlinear force law of Tan's model (docs/model.md §5.1, Eq. 17) in units of k̂:
 //   f(δ) = δ [1 + g(δ)]^n,   g(δ) = 1 / ((δ − δL)(δU − δ)),   δL < 0 < δU,
 // and its energy integral Φ_n(δ) = ∫_0^δ f(ψ) dψ (Eq. 19), so that Û = k̂ Φ_n.
 //
 // Φ_n is evaluated two ways, each where it is accurate:
 //  * a power series about 0 (coefficients computed once, in long double), for
 //    |δ| ≤ 0.25·min(−δL, δU); the closed form cancels badly there;
-//  * the closed form of MODEL §5.3 for any integer n ≥ 1, with every
+//  * the closed form of docs/model.md §5.3 for any integer n ≥ 1, with every
 //    ∫p^(−i) written through log1p/expm1 so that no single piece cancels.
-// MODEL §5.3 suggests Gauss–Legendre for small δ; the series is as accurate and
+// docs/model.md §5.3 suggests Gauss–Legendre for small δ; the series is as accurate and
 // several times cheaper per element (one Horner loop, no pow), which matters
 // because it runs ~20 000 times per energy evaluation.
 #include <array>

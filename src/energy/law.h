@@ -7,7 +7,7 @@
 //  * pure:      U = +inf outside the limits (the model as written);
 //  * continued: beyond a fraction c (default 0.98) of each limit, U is replaced by its C²
 //               second-order Taylor polynomial at that point, so a line search never sees inf
-//               (MINIMISER_PROBE.md §2). Inside c·limits both forms are identical.
+//              . Inside c·limits both forms are identical.
 #include <variant>
 
 #include "energy/barrier_integral.h"
@@ -74,7 +74,7 @@ class BarrierLaw {
   Continuation cont_;
 };
 
-/// Worm-like-chain spring with power-law repulsion (MODEL §4.1, Eqs. 6–7), per unit reference
+/// Worm-like-chain spring with power-law repulsion (docs/model.md §4.1, Eqs. 6–7), per unit reference
 /// length: the energy of spring j is l0_j · w(δ), δ = l/l0_j − 1, s = x0 (1 + δ):
 ///   w(δ) = (kBT/p) [ (3s² − 2s³)/(4 x0 (1 − s)) + c P_q(δ) ] − w(0),
 ///   c = 1/(4(1−x0)²) − 1/4 + x0 (force balance at l0), P_1 = −ln(1+δ), P_q = (1+δ)^(1−q)/(q−1).

@@ -98,7 +98,7 @@ struct TriangleStretch {
   }
 };
 
-/// Nonlinear bending: δm_j = (m_j − m0)/m_c with m_j = θ_j l_j / a_j^s (MODEL §4.2).
+/// Nonlinear bending: δm_j = (m_j − m0)/m_c with m_j = θ_j l_j / a_j^s (docs/model.md §4.2).
 struct EdgeCurvature {
   int edges;
   double m0, mc;
@@ -115,7 +115,7 @@ struct EdgeCurvature {
   }
 };
 
-/// Classic bending: ψ_j = (m_j − m0) √a_j^s, so (kb/2) ψ² = (kb/2)(m_j − m0)² a_j^s (MODEL §4.2).
+/// Classic bending: ψ_j = (m_j − m0) √a_j^s, so (kb/2) ψ² = (kb/2)(m_j − m0)² a_j^s (docs/model.md §4.2).
 struct BendingDensity {
   int edges;
   double m0;

@@ -44,9 +44,9 @@ struct ModelParams {
   double D0 = 0.002, A0 = 140, V0 = 93.48, dA0 = 0.17, dA0_prime = 0.259, m0 = 0;
   double l0 = 0.251, a0 = 0.0273;  // representative element sizes: coefficient formulas only
   ElementSizes element_sizes = ElementSizes::Mesh;
-  double diad_smoothing = 0;   // ϵ of MODEL §6 (rad); 0 = exact |θ|
+  double diad_smoothing = 0;   // ϵ of docs/model.md §6 (rad); 0 = exact |θ|
   double continuation = 0.98;  // fraction of each limit beyond which the continued law is quadratic
-  // Classic WLC–POW spring (MODEL §4.1).
+  // Classic WLC–POW spring (docs/model.md §4.1).
   double wlc_x0 = 1.0 / 2.2;
   int pow_q = 1;
 
@@ -91,7 +91,7 @@ Coefficient coefficient(const ModelParams& p, Property prop);
 /// (ade_khat_dA0, ade_khat_dA0_prime).
 double nonlinear_khat(const ModelParams& p, Property prop);
 
-/// Curvature scale m_c of the nonlinear bending variable δm = (m − m0)/m_c (MODEL §4.2).
+/// Curvature scale m_c of the nonlinear bending variable δm = (m − m0)/m_c (docs/model.md §4.2).
 double curvature_scale(const ModelParams& p);
 
 }  // namespace rbc::energy

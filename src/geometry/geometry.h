@@ -3,9 +3,9 @@
 // derivatives with respect to the primitive quantities into vertex gradients.
 //
 // Every energy term of the model is a function of four primitive quantities only: edge lengths
-// l_j, dihedral angles θ_j, face areas a_t and the enclosed volume V (MODEL §3). So a term never
+// l_j, dihedral angles θ_j, face areas a_t and the enclosed volume V (docs/model.md §3). So a term never
 // differentiates geometry itself: it adds ∂U/∂l_j, ∂U/∂θ_j, ∂U/∂a_t, ∂U/∂V into an Adjoint, and
-// Geometry::backprop applies ∂l/∂x, ∂θ/∂x, ∂a/∂x, ∂V/∂x once for all terms (MODEL §6).
+// Geometry::backprop applies ∂l/∂x, ∂θ/∂x, ∂a/∂x, ∂V/∂x once for all terms (docs/model.md §6).
 #include <cmath>
 #include <span>
 #include <vector>
@@ -45,7 +45,7 @@ class Geometry {
   double length(int j) const { return len_[j]; }
   double angle(int j) const { return theta_[j]; }
   double area(int t) const { return area_[t]; }
-  /// Edge area a_j^s = (a_A + a_B)/3 (MODEL §3; Σ_j a_j^s = A).
+  /// Edge area a_j^s = (a_A + a_B)/3 (docs/model.md §3; Σ_j a_j^s = A).
   double edge_area(int j) const { return (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]) / 3.0; }
   double total_area() const;
   /// l̄ = Σ l_j / #E (needs kLengths).
@@ -58,7 +58,7 @@ class Geometry {
   /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
   void backprop(const Adjoint& adj, std::span<double> grad) const;
 
-  /// Per-element gradients (MODEL §6), the kernels of backprop and of the Gauss–Newton blocks:
+  /// Per-element gradients (docs/model.md §6), the kernels of backprop and of the Gauss–Newton blocks:
   /// ∂l_j/∂(x_v1, x_v2) [6]; ∂a_t/∂(x_p, x_q, x_r) [9]; ∂θ_j/∂(x_v1, x_v2, x_w3, x_w4) [12].
   void length_gradient(int j, double out[6]) const;
   void area_gradient(int t, double out[9]) const;
@@ -76,7 +76,7 @@ class Geometry {
   mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
-/// |θ|_ϵ and its derivative (the optional DIAD smoothing of MODEL §6; ϵ = 0 is the exact |θ|).
+/// |θ|_ϵ and its derivative (the optional DIAD smoothing of docs/model.md §6; ϵ = 0 is the exact |θ|).
 inline double smooth_abs(double t, double eps) {
   return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t);
 }

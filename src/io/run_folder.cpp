@@ -80,7 +80,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
-  int pinned = 0;  // MODEL §6 / MINIMISER_PROBE §5: edges stuck on the |θ| kink
+  int pinned = 0;  // docs/model.md §6: edges stuck on the |θ| kink
   for (int j = 0; j < model.mesh().num_edges(); ++j) pinned += std::abs(g.angle(j)) < 1e-5;
   return {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
           {"units", "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm"},

@@ -1,6 +1,6 @@
 #pragma once
 // Procedural meshes (no CGAL): the icosphere and its maps onto spheres, ellipsoids and the
-// stress-free oblate spheroid (SFS) of MODEL §2.
+// stress-free oblate spheroid (SFS) of docs/model.md §2.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -30,7 +30,7 @@ struct Spheroid {
 Spheroid oblate_spheroid(double area, double reduced_volume);
 
 /// The SFS: the oblate spheroid of (A, v), then uniformly rescaled so that the *mesh* area is
-/// exactly A (MODEL §2: factor 1.000598 at level 4).
+/// exactly A (docs/model.md §2: factor 1.000598 at level 4).
 Surface stress_free_spheroid(int level, double area, double reduced_volume);
 
 /// The procedural shapes, and their parameters (the defaults: the SFS of A = 140 µm², v = 0.94, the

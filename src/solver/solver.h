@@ -45,7 +45,7 @@ struct Result {
   int factorizations = 0;
   double wall_time = 0, energy = 0, gnorm_inf = 0;
   std::vector<double> per_term;
-  double e_global = 0, e_local = 0;  // MODEL §8 relative changes between the last two iterates
+  double e_global = 0, e_local = 0;  // docs/model.md §8 relative changes between the last two iterates
   double worst_limit_fraction = 0;   // largest δ/limit over every element of every term
   std::string worst_limit_term;
   std::vector<HistoryRow> history;
