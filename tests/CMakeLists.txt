@@ -17,6 +17,7 @@ add_executable(rbc_tests
   test_hessians.cpp
   test_parallel.cpp
   test_shape_class.cpp
+  test_gauss_newton.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
@@ -28,16 +29,16 @@ gtest_discover_tests(rbc_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 # Command-line contract: exit codes and messages of the real executable.
 set(RBC $<TARGET_FILE:rbcshape>)
-function(rbc_cli_test name regex)
-  add_test(NAME cli.${name} COMMAND ${ARGN})
-  set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS "cli")
-endfunction()
-# A command that must exit with `code` and say why on stderr.
+# A command that must exit with exactly `code` and say so: its output must match `regex`.
 function(rbc_cli_exits name code regex)
   string(REPLACE ";" "|" cmd "${ARGN}")
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" "-DREGEX=${regex}" -DCODE=${code}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS "cli")
+endfunction()
+# Success (exit code 0) with the expected message.
+function(rbc_cli_test name regex)
+  rbc_cli_exits(${name} 0 "${regex}" ${ARGN})
 endfunction()
 # Bad input: exit code 2.
 function(rbc_cli_refuses name regex)
@@ -46,20 +47,18 @@ endfunction()
 
 set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(C ${CMAKE_SOURCE_DIR}/configs)
-rbc_cli_test(table2 "all 21 Table II entries within" ${CMAKE_CURRENT_SOURCE_DIR}/check_table2.sh ${RBC} ${C}/table2.toml)
-rbc_cli_test(energy_default "total +[0-9]" ${RBC} energy ${C}/discocyte.toml)
-rbc_cli_test(check_gradient_default "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3)
-rbc_cli_test(check_gradient_classic "all terms pass" ${RBC} check-gradient ${C}/discocyte.toml --set mesh.level=3 --set model.form=\"classic\")
-# A start outside a barrier limit: the pure-law energy is infinite and names the element.
-add_test(NAME cli.energy_infeasible COMMAND ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.element_sizes=given --set model.l0=0.1)
-set_tests_properties(cli.energy_infeasible PROPERTIES LABELS "cli" WILL_FAIL TRUE)
-rbc_cli_test(energy_infeasible_names_element "INFEASIBLE: spring element [0-9]+ has δ = " ${RBC} energy ${C}/discocyte.toml --set model.references=uniform --set model.element_sizes=given --set model.l0=0.1)
-rbc_cli_test(run_interrupted "interrupted cleanly after" ${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh ${RBC} ${C}/discocyte.toml)
-rbc_cli_test(run_resumed "resumed: verlet energy equal" ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh ${RBC} ${C}/discocyte.toml)
+rbc_cli_test(table2 "all 21 Table II entries within" "${CMAKE_CURRENT_SOURCE_DIR}/check_table2.sh|${RBC}|${C}/table2.toml")
+rbc_cli_test(energy_default "total +[0-9]" "${RBC}|energy|${C}/discocyte.toml")
+rbc_cli_test(check_gradient_default "all terms pass" "${RBC}|check-gradient|${C}/discocyte.toml|--set|mesh.level=3")
+rbc_cli_test(check_gradient_classic "all terms pass" "${RBC}|check-gradient|${C}/discocyte.toml|--set|mesh.level=3|--set|model.form=\"classic\"")
+# A start outside a barrier limit: the pure-law energy is infinite (exit 1) and names the element.
+rbc_cli_exits(energy_infeasible 1 "INFEASIBLE: spring element [0-9]+ has δ = " "${RBC}|energy|${C}/discocyte.toml|--set|model.references=uniform|--set|model.element_sizes=given|--set|model.l0=0.1")
+rbc_cli_test(run_interrupted "interrupted cleanly after" "${CMAKE_CURRENT_SOURCE_DIR}/check_interrupt.sh|${RBC}|${C}/discocyte.toml")
+rbc_cli_test(run_resumed "resumed: verlet energy equal" "${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.element_sizes=given|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
-rbc_cli_test(config_defaults "kad_prime = 180" ${RBC} config --defaults)
+rbc_cli_test(config_defaults "kad_prime = 180" "${RBC}|config|--defaults")
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")
 rbc_cli_refuses(alpha_L "bad_alpha_L.toml:3: key 'limits.alpha_L'.*must lie in \\(0, 1\\)" "${RBC}|energy|${D}/bad_alpha_L.toml")
@@ -73,13 +72,16 @@ rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|me
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
 
 # Short cases of the extremes matrix (tools/studies/extremes), under their own label.
-add_test(NAME extremes.short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh ${RBC} ${C}/discocyte.toml)
-set_tests_properties(extremes.short PROPERTIES PASS_REGULAR_EXPRESSION "cases ended cleanly" LABELS "extremes")
+rbc_cli_exits(extremes.short 0 "14 cases ended as required" "${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh|${RBC}|${C}/discocyte.toml")
+set_tests_properties(cli.extremes.short PROPERTIES LABELS "extremes")
 
 # Sweeps: resumable after a kill, one complete row per case; a bad case is refused before any runs.
-rbc_cli_test(sweep_resumed "sweep resumed: 4 complete rows" ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.sh ${RBC} ${C}/discocyte.toml)
+rbc_cli_test(sweep_resumed "sweep resumed: 4 complete rows" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_refuses(sweep_bad_case "bad_study.toml:7: case '000_kss=600.0_dA0=0.1': .*key 'moduli.kss': unknown key" "${RBC}|sweep|${D}/bad_study.toml")
 rbc_cli_refuses(sweep_start_order "bad_study_order.toml:3: key 'start_from': case 'E1' starts from 'D', which is not a case listed before it" "${RBC}|sweep|${D}/bad_study_order.toml")
 rbc_cli_refuses(sweep_too_many_cases "bad_study_huge.toml:2: key 'grid': 10100 combinations \\(at most 10000 cases" "${RBC}|sweep|${D}/bad_study_huge.toml")
 # Fuzz findings (tools/fuzz/run), kept as regression inputs: each must be refused with its line.
 rbc_cli_refuses(fuzz_oom_vertex_count "oom_vertex_count.off:3: bad vertex coordinate" "${RBC}|mesh;check|${D}/fuzz/oom_vertex_count.off")
+# Golden summaries (tests/golden/*.json): observables of small scenes must not move.
+# Regenerate after an accepted change: tests/check_golden.py build/src/rbcshape configs --regenerate
+rbc_cli_test(golden "golden: 4 passed, 0 failed" "/usr/bin/python3|${CMAKE_CURRENT_SOURCE_DIR}/check_golden.py|${RBC}|${C}")

@@ -1,15 +1,13 @@
 #!/bin/sh
-# SIGINT during a long run: exit code 4, and a complete summary.json marked interrupted.
+# SIGINT during a long run (sent when the progress rows reach step 2000): exit code 4, and a
+# complete summary.json marked interrupted.
 set -eu
 exe="$1"; scene="$2"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$exe" run "$scene" --solver verlet --out "$out/run" --quiet --no-plot &
-pid=$!
-sleep 2
-kill -INT "$pid"
+here=$(dirname "$0")
 rc=0
-wait "$pid" || rc=$?
+"$here/interrupt_after.py" 2000 "$exe" run "$scene" --solver verlet --out "$out/run" --verbose --no-plot || rc=$?
 [ "$rc" -eq 4 ] || { echo "expected exit code 4 after SIGINT, got $rc"; exit 1; }
 /usr/bin/python3 - "$out/run" <<'PY'
 import json, os, sys

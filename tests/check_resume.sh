@@ -9,15 +9,11 @@ set -eu
 exe="$1"; scene="$2"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-# gtol 3e-5: ~12 000 steps, several seconds, so the SIGINT after 1 s lands mid-run.
+# gtol 3e-5: ~12 000 steps; the SIGINT is sent when the progress rows reach step 5000.
 V="--solver verlet --set mesh.level=3 --set solver.gtol=3e-5 --set solver.checkpoint_every=2000"
 "$exe" run "$scene" $V --out "$out/whole" --quiet --no-plot
-"$exe" run "$scene" $V --out "$out/cut" --quiet --no-plot &
-pid=$!
-sleep 1
-kill -INT "$pid"
 rc=0
-wait "$pid" || rc=$?
+"$(dirname "$0")/interrupt_after.py" 5000 "$exe" run "$scene" $V --out "$out/cut" --verbose --no-plot || rc=$?
 [ "$rc" -eq 4 ] || { echo "expected exit code 4 after SIGINT, got $rc"; exit 1; }
 "$exe" run --resume "$out/cut" --quiet --no-plot
 L="--set mesh.level=3"

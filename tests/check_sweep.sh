@@ -26,14 +26,19 @@ name = "D"
 TOML
 "$exe" sweep "$out/study.toml" --out "$out/s" > "$out/first.log" 2>&1 &
 pid=$!
-i=0
-until [ -f "$out/s/cases/D/summary.json" ]; do
-  sleep 0.1; i=$((i + 1)); [ $i -lt 600 ] || { echo "case D never finished"; cat "$out/first.log"; exit 1; }
-done
-sleep 0.5
+# Events, not delays: the kill waits for the second case's first checkpoint (so it is mid-run),
+# and the rerun waits for that case's interrupted summary (written when SIGTERM reaches it).
+second="$out/s/cases/000_dA0=0.15"
+wait_for() {  # FILE [PATTERN]: polls up to 60 s
+  i=0
+  until [ -f "$1" ] && { [ -z "${2:-}" ] || grep -q "$2" "$1"; }; do
+    sleep 0.1; i=$((i + 1)); [ $i -lt 600 ] || { echo "never appeared: $1 ${2:-}"; cat "$out/first.log"; exit 1; }
+  done
+}
+wait_for "$second/checkpoint.bin"
 kill -KILL "$pid"
 wait "$pid" 2>/dev/null || true
-sleep 1  # the orphaned case receives SIGTERM, checkpoints and writes its interrupted summary
+wait_for "$second/summary.json" '"interrupted"'
 sum_before=$(md5sum "$out/s/cases/D/summary.json")
 "$exe" sweep "$out/study.toml" --out "$out/s" > "$out/second.log" 2>&1 || { cat "$out/second.log"; exit 1; }
 cat "$out/second.log"

@@ -21,8 +21,8 @@ struct Case {
 class EveryTerm : public ::testing::TestWithParam<Case> {};
 
 void check_all_terms(energy::Model& model, const std::vector<double>& x) {
-  ASSERT_EQ(model.terms().size(), 7u);
-  for (int t = 0; t < 7; ++t) {
+  ASSERT_EQ(model.terms().size(), energy::properties().size());
+  for (int t = 0; t < static_cast<int>(model.terms().size()); ++t) {
     const energy::GradientCheck c = energy::check_gradient(model, x, t);
     SCOPED_TRACE(c.term);
     EXPECT_TRUE(std::isfinite(c.energy));

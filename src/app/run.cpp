@@ -9,9 +9,9 @@
 #include <fstream>
 #include <memory>
 
+#include "app/scene_input.h"
 #include "io/checkpoint_file.h"
 #include "io/run_folder.h"
-#include "app/scene_input.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/interrupt.h"

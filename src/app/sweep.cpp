@@ -16,9 +16,9 @@
 #include <thread>
 
 #include "app/commands.h"
-#include "io/run_folder.h"
-#include "io/results_csv.h"
 #include "config/study.h"
+#include "io/results_csv.h"
+#include "io/run_folder.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/interrupt.h"
@@ -47,7 +47,8 @@ bool budget_raised(const nlohmann::json& s, const config::StudyCase& c, const fs
 
 // A run that stopped before its end (interrupted, or killed) and can continue from its checkpoint.
 bool resumable(const fs::path& dir) {
-  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") && !finished(io::read_summary(dir.string()));
+  return fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "config.toml") &&
+         !finished(io::read_summary(dir.string()));
 }
 
 std::string last_line(const fs::path& file) {

@@ -304,12 +304,13 @@ const std::vector<Entry>& schema() {
                              "bending reading (docs/model.md §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
-        choice<AdeKhat>("model.ade_khat",
-                        "ADE coefficients k̂ (docs/model.md §10): fixed at the limits of the reference targets ade_khat_dA0* "
-                        "(default: the discocyte's), Eq. 28 with "
-                        "this scene's limits, or hybrid (DDAD per stage, DIAD from the discocyte)",
-                        REF(model.ade_khat),
-                        {{"fixed", AdeKhat::Fixed}, {"per_stage", AdeKhat::PerStage}, {"hybrid", AdeKhat::Hybrid}}),
+        choice<AdeKhat>(
+            "model.ade_khat",
+            "ADE coefficients k̂ (docs/model.md §10): fixed at the limits of the reference targets ade_khat_dA0* "
+            "(default: the discocyte's), Eq. 28 with "
+            "this scene's limits, or hybrid (DDAD per stage, DIAD from the discocyte)",
+            REF(model.ade_khat),
+            {{"fixed", AdeKhat::Fixed}, {"per_stage", AdeKhat::PerStage}, {"hybrid", AdeKhat::Hybrid}}),
         real("model.ade_khat_dA0", "ΔA0 whose limits fix the DDAD k̂ under ade_khat = fixed (default: the discocyte's)",
              Dim::Area, REF(model.ade_khat_dA0), 0, big),
         real("model.ade_khat_dA0_prime",
@@ -326,8 +327,8 @@ const std::vector<Entry>& schema() {
         real("model.a0", "representative triangle area (coefficient formulas, uniform references)", Dim::Area,
              REF(model.a0), 0, big, true),
         real("model.m0", "spontaneous edge curvature", Dim::Curvature, REF(model.m0), -big, big),
-        real("model.diad_smoothing", "ϵ in |θ| ≈ √(θ²+ϵ²) − ϵ for the DIAD term, rad; 0 = exact (docs/model.md §6)", Dim::None,
-             REF(model.diad_smoothing), 0, 1),
+        real("model.diad_smoothing", "ϵ in |θ| ≈ √(θ²+ϵ²) − ϵ for the DIAD term, rad; 0 = exact (docs/model.md §6)",
+             Dim::None, REF(model.diad_smoothing), 0, 1),
         real("model.continuation",
              "fraction of each barrier limit beyond which the line-search form is the C² quadratic continuation",
              Dim::None, REF(model.continuation), 0.5, 1, true),
@@ -514,9 +515,10 @@ Scene default_scene(const std::vector<std::string>& overrides) {
 std::string to_toml(const Scene& s, bool with_docs) {
   std::ostringstream out;
   out << "# rbcshape " << kVersion << " (" << kGitDescribe << ")\n";
-  out << (with_docs ? "# Default scene: the paper's default parameter set (Table III bold values, docs/model.md §1.1).\n"
-                      "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"
-                    : "# Resolved scene, every value in simulation units (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).\n");
+  out << (with_docs
+              ? "# Default scene: the paper's default parameter set (Table III bold values, docs/model.md §1.1).\n"
+                "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"
+              : "# Resolved scene, every value in simulation units (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).\n");
   std::string section;
   for (const Entry& e : schema()) {
     const auto dot = e.key.rfind('.');

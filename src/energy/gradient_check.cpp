@@ -18,12 +18,12 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
     return out;
   }
 
-  // Step scale: the mean edge length.
-  const geometry::Geometry& geo = model.geometry();
-  double lbar = 0, min_height = INFINITY;
-  for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += geo.length(j) / model.mesh().num_edges();
+  // Step scale: the mean edge length (from a geometry of its own: the model's holds only what the
+  // checked term needs, which for the volume is no length at all).
   geometry::Geometry full(model.mesh());
   full.update(x0, geometry::kAngles);
+  double lbar = 0, min_height = INFINITY;
+  for (int j = 0; j < model.mesh().num_edges(); ++j) lbar += full.length(j) / model.mesh().num_edges();
   for (int j = 0; j < model.mesh().num_edges(); ++j) {
     min_height = std::min(
         min_height,

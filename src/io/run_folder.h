@@ -28,5 +28,4 @@ nlohmann::json shape_json(const analysis::ShapeClass& c);
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
                          bool plot, const std::string& earlier_history = "");
 
-
 }  // namespace rbc::io

@@ -1,0 +1,165 @@
+// The Gauss–Newton blocks, the shared backbone of the L-BFGS preconditioner and Ipopt's Hessian,
+// against finite differences, for every property of the registry in every law it allows.
+// GN = Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (+ the global terms' rank-one parts). Where every δ_e = 0 the
+// exact Hessian Σ w (U″ ∇δ∇δᵀ + U′ ∇²δ) is GN itself (U′(0) = 0), so GN is checked against the
+// central-difference Hessian of the analytic gradient there; bending, whose δ is not 0 at any
+// closed reference, is checked against ∇δ_j from central differences of its measure instead.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "energy/gradient_check.h"
+#include "energy/measures.h"
+#include "support_meshes.h"
+
+using namespace rbc;
+
+namespace {
+
+// The dense 3·#V matrix of the blocks and rank-one parts the model reports at x.
+class DenseSink final : public energy::BlockSink {
+ public:
+  explicit DenseSink(int n) : n_(n), H(static_cast<std::size_t>(n) * n, 0.0) {}
+  void add(int a, int b, const double* m) override {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        H[(3 * a + i) * n_ + 3 * b + j] += m[3 * i + j];
+        if (a != b) H[(3 * b + j) * n_ + 3 * a + i] += m[3 * i + j];
+      }
+  }
+  int n_;
+  std::vector<double> H;
+};
+
+std::vector<double> gauss_newton(energy::Model& model, const std::vector<double>& x) {
+  const int n = model.dimension();
+  DenseSink sink(n);
+  const auto ones = model.gauss_newton(x, sink);
+  for (std::size_t k = 0; k < ones.u.size(); ++k)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) sink.H[i * n + j] += ones.w[k] * ones.u[k][i] * ones.u[k][j];
+  return sink.H;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// Targets at x's own measures, so that every global δ is 0 there.
+energy::ModelParams at_rest(energy::ModelParams p, const mesh::TriMesh& mesh, const std::vector<double>& x) {
+  geometry::Geometry g(mesh);
+  g.update(x, geometry::kAngles | geometry::kVolume);
+  p.A0 = g.total_area(), p.V0 = g.volume();
+  p.dA0 = g.delta_a(p.D0), p.dA0_prime = g.delta_a_prime(p.D0, p.diad_smoothing);
+  p.ade_khat = energy::AdeKhat::PerStage;
+  return p;
+}
+
+TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
+  const test::PerturbedSfs m(1, 0.02, 3);  // 42 vertices; the perturbed mesh is its own reference
+  for (const energy::PropertyInfo& info : energy::properties()) {
+    if (info.property == energy::Property::Bending) continue;  // below
+    for (energy::LawKind law : info.laws) {
+      SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
+      energy::ModelParams p = test::only(info.property, law);
+      p.diad_smoothing = 0.05;  // the exact |θ| has no Hessian at θ = 0
+      energy::Model model(m.sfs.mesh, m.x, at_rest(p, m.sfs.mesh, m.x), true);
+      const int n = model.dimension();
+      const std::vector<double> H = gauss_newton(model, m.x);
+      std::vector<double> xp = m.x, xm = m.x, gp, gm, fd(H.size());
+      gp.resize(n), gm.resize(n);
+      const double h = 1e-6;
+      for (int i = 0; i < n; ++i) {
+        xp[i] += h, xm[i] -= h;
+        model.evaluate(xp, gp), model.evaluate(xm, gm);
+        for (int r = 0; r < n; ++r) fd[r * n + i] = (gp[r] - gm[r]) / (2 * h);
+        xp[i] = xm[i] = m.x[i];
+      }
+      const double scale = max_abs(H);
+      ASSERT_GT(scale, 0);
+      double worst = 0;
+      for (std::size_t k = 0; k < H.size(); ++k) worst = std::max(worst, std::abs(H[k] - fd[k]));
+      EXPECT_LT(worst / scale, 1e-6);
+    }
+  }
+}
+
+// ∇δ_j of a bending measure by central differences of δ_j itself.
+template <class M>
+std::vector<double> fd_delta_gradient(const M& measure, const mesh::TriMesh& mesh, std::vector<double> x, int j) {
+  geometry::Geometry g(mesh);
+  std::vector<double> out(x.size());
+  const double h = 1e-6;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double x0 = x[i];
+    x[i] = x0 + h;
+    g.update(x, geometry::kAngles);
+    const double up = measure.delta(g, j);
+    x[i] = x0 - h;
+    g.update(x, geometry::kAngles);
+    out[i] = (up - measure.delta(g, j)) / (2 * h);
+    x[i] = x0;
+  }
+  return out;
+}
+
+TEST(GaussNewton, BendingBlocksAreTheOuterProductsOfTheMeasureGradients) {
+  const test::PerturbedSfs m(1, 0.02, 5);
+  for (energy::LawKind law : energy::info(energy::Property::Bending).laws) {
+    SCOPED_TRACE(std::string(energy::law_key(law)));
+    const energy::ModelParams p =
+        energy::with_element_sizes(test::only(energy::Property::Bending, law), m.sfs.mesh.num_faces());
+    energy::Model model(m.sfs.mesh, m.sfs.x, p, true);
+    const int n = model.dimension(), edges = m.sfs.mesh.num_edges();
+    const std::vector<double> H = gauss_newton(model, m.x);
+    // The documented energies (src/energy/README.md): barrier k̂ Φ(δm), δm = (m − m0)/m_c; classic
+    // (kb/2) ψ², ψ = (m − m0)√a^s. Their U″ at each δ, from the laws themselves.
+    geometry::Geometry g(m.sfs.mesh);
+    g.update(m.x, geometry::kAngles);
+    std::vector<double> expected(H.size(), 0.0);
+    const energy::Coefficient c = energy::coefficient(p, energy::Property::Bending);
+    const energy::BarrierLaw barrier(energy::nonlinear_khat(p, energy::Property::Bending), c.lower, c.upper, p.n, true,
+                                     p.continuation);
+    for (int j = 0; j < edges; ++j) {
+      std::vector<double> u;
+      double w;
+      if (law == energy::LawKind::Barrier) {
+        const energy::EdgeCurvature measure{edges, p.m0, energy::curvature_scale(p)};
+        u = fd_delta_gradient(measure, m.sfs.mesh, m.x, j);
+        w = barrier(measure.delta(g, j)).d2u;
+      } else {
+        const energy::BendingDensity measure{edges, p.m0};
+        u = fd_delta_gradient(measure, m.sfs.mesh, m.x, j);
+        w = p.kb;
+      }
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) expected[a * n + b] += std::max(0.0, w) * u[a] * u[b];
+    }
+    const double scale = max_abs(expected);
+    double worst = 0;
+    for (std::size_t k = 0; k < H.size(); ++k) worst = std::max(worst, std::abs(H[k] - expected[k]));
+    EXPECT_LT(worst / scale, 1e-6);
+  }
+}
+
+// Every property in every law it allows: analytic gradient against finite differences and the
+// Taylor test, from the registry alone (a new property or law is covered without new test code).
+TEST(Registry, EveryPropertyInEveryLawPassesTheGradientChecks) {
+  const test::PerturbedSfs m(3, 0.01, 11);
+  for (const energy::PropertyInfo& info : energy::properties())
+    for (energy::LawKind law : info.laws) {
+      SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
+      energy::Model model(m.sfs.mesh, m.sfs.x, test::only(info.property, law), true);
+      ASSERT_EQ(model.terms().size(), 1u);
+      EXPECT_EQ(model.terms()[0]->law(), law);
+      EXPECT_EQ(model.terms()[0]->global() != nullptr, info.global);
+      const energy::GradientCheck c = energy::check_gradient(model, m.x, 0);
+      EXPECT_TRUE(std::isfinite(c.energy));
+      EXPECT_LT(c.fd_rel_error, 1e-6);
+      EXPECT_NEAR(c.taylor_slope, 2.0, 0.1);
+    }
+}
+
+}  // namespace
