@@ -14,6 +14,10 @@
 
 namespace rbc::energy {
 
+/// The laws a term may have (each defined below, and one alternative of `Law`); Off: the term is
+/// not built and costs nothing.
+enum class LawKind { Off, Quadratic, Barrier, WlcPow };
+
 /// Value and first two derivatives of a law at one δ.
 struct LawValue {
   double u = 0, du = 0, d2u = 0;

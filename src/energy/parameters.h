@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "energy/law.h"
+
 namespace rbc::energy {
 
 /// The seven geometric properties of Tan's model, one energy term each (registry.h lists them).
@@ -15,8 +17,6 @@ inline constexpr int kPropertyCount = static_cast<int>(Property::Diad) + 1;
 /// Config key of a property ("spring", "bending", "local_area", "total_area", "volume", "ddad", "diad").
 std::string_view property_key(Property p);
 
-/// The law U(δ) of a term (law.h); Off: the term is not built and costs nothing.
-enum class LawKind { Off, Quadratic, Barrier, WlcPow };
 /// What a scene's terms.X = "on" means: each property's classic law or its nonlinear one (registry.h).
 enum class TermForm { Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
