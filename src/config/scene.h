@@ -41,15 +41,17 @@ struct Scene {
   StartSpec start;
   energy::ModelParams model;
   // As written: on | off | classic | nonlinear | a law's name (resolved into model.law).
-  std::array<std::string, energy::kPropertyCount> terms = all_on();
+  std::array<std::string, energy::kPropertyCount> terms = default_terms();
   energy::TermForm form = energy::TermForm::Nonlinear;  // what "on" means
   solver::Options solver;
   std::string output_dir;  // empty: out/<name>
 
  private:
-  static std::array<std::string, energy::kPropertyCount> all_on() {
+  // "on" for every property the model has on by default, "off" for the rest.
+  static std::array<std::string, energy::kPropertyCount> default_terms() {
+    const energy::ModelParams defaults;
     std::array<std::string, energy::kPropertyCount> a;
-    a.fill("on");
+    for (int i = 0; i < energy::kPropertyCount; ++i) a[i] = defaults.law[i] == energy::LawKind::Off ? "off" : "on";
     return a;
   }
 };

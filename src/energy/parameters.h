@@ -29,7 +29,7 @@ enum class AdeKhat { Fixed, PerStage, Hybrid };
 enum class ElementSizes { Mesh, Given };
 
 struct ModelParams {
-  std::array<LawKind, kPropertyCount> law = all(LawKind::Barrier);
+  std::array<LawKind, kPropertyCount> law = all(LawKind::Barrier);  // a property off by default: LawKind::Off here
   int n = 2;  // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
