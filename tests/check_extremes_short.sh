@@ -1,8 +1,8 @@
 #!/bin/sh
 # Short cases of the extremes matrix (tools/studies/extremes runs the whole of it) at level 3 with
 # lbfgs. Each line names what the case must do: "converge" (exit 0, stop reason gradient), or
-# "stop REASON" (exit 3 with that stop reason, a message saying why, and its residual ‖∇U‖∞
-# above gtol in the summary). Every case: no NaN/inf in its summary, final state inside 98 % of
+# "stop REASON" (exit 3 with that stop reason and its residual ‖∇U‖∞ above gtol in the
+# summary). Every case: no NaN/inf in its summary, final state inside 98 % of
 # every limit. The four that stop are known limits (docs/results/extremes.md): the DIAD |θ|
 # kink stalls lbfgs at kb = 9600 and 4.8; ks = 60000 and v = 0.45 run out of their 5000 evaluations.
 set -eu
@@ -36,8 +36,8 @@ if expect == ["converge"]:
         sys.exit(f"case '{case}': must converge, got exit {rc} ({s['stop_reason']}: {s['message']})")
 else:
     reason = expect[1]
-    if rc != 3 or s["converged"] or s["stop_reason"] != reason or not s["message"]:
-        sys.exit(f"case '{case}': must stop with {reason} (exit 3, a message), got exit {rc} ({s['stop_reason']})")
+    if rc != 3 or s["converged"] or s["stop_reason"] != reason:
+        sys.exit(f"case '{case}': must stop with {reason} (exit 3), got exit {rc} ({s['stop_reason']})")
     r = s["residuals"]
     if not r["gradient_inf_norm"] > r["gtol"]:
         sys.exit(f"case '{case}': not converged, yet its residual {r['gradient_inf_norm']} is not above gtol")

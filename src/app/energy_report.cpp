@@ -6,6 +6,7 @@
 #include "analysis/shape_measures.h"
 #include "app/scene_input.h"
 #include "energy/model.h"
+#include "io/run_folder.h"
 #include "util/version.h"
 
 namespace rbc::app {
@@ -34,19 +35,7 @@ int energy(const SceneArgs& a, bool continued) {
                      {"limit_fraction", u.fraction},
                      {"limit_element", u.element}});
   }
-  const nlohmann::json measures = {{"area", sm.area},
-                                   {"volume", sm.volume},
-                                   {"reduced_volume", sm.reduced_volume},
-                                   {"delta_a", sm.delta_a},
-                                   {"delta_a_prime", sm.delta_a_prime},
-                                   {"mean_length", sm.mean_length},
-                                   {"mean_area", sm.mean_area},
-                                   {"mean_curvature", sm.mean_curvature},
-                                   {"asphericity", sm.asphericity_gyration},
-                                   {"asphericity_inertia", sm.asphericity_inertia},
-                                   {"diameter", sm.diameter},
-                                   {"h_min", sm.h_min},
-                                   {"h_max", sm.h_max}};
+  const nlohmann::json measures = io::measures_json(sm);
   nlohmann::json out = {{"version", std::string(kVersion) + " (" + kGitDescribe + ")"},
                         {"scene", s.source},
                         {"units", "simulation: length µm, energy ε = 4.142e-21 J, gradient ε/µm"},

@@ -30,7 +30,7 @@ enum class ElementSizes { Mesh, Given };
 
 struct ModelParams {
   std::array<LawKind, kPropertyCount> law = all(LawKind::Barrier);  // a property off by default: LawKind::Off here
-  int n = 2;  // power n̂ of the nonlinear law
+  int n = 2;                                                        // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
   AdeKhat ade_khat = AdeKhat::Fixed;

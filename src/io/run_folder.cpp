@@ -73,6 +73,25 @@ nlohmann::json shape_json(const analysis::ShapeClass& c) {
           {"roughness", c.roughness}};
 }
 
+nlohmann::json measures_json(const analysis::ShapeMeasures& m) {
+  return {{"area", m.area},
+          {"volume", m.volume},
+          {"reduced_volume", m.reduced_volume},
+          {"delta_a", m.delta_a},
+          {"delta_a_prime", m.delta_a_prime},
+          {"diameter", m.diameter},
+          {"h_min", m.h_min},
+          {"h_max", m.h_max},
+          {"asphericity", m.asphericity_gyration},
+          {"asphericity_inertia", m.asphericity_inertia},
+          {"mean_length", m.mean_length},
+          {"mean_area", m.mean_area},
+          {"mean_curvature", m.mean_curvature},
+          {"dimple_top", m.dimple_top},
+          {"dimple_bottom", m.dimple_bottom},
+          {"mirror_asymmetry", m.mirror_asymmetry}};
+}
+
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r) {
   geometry::Geometry g(model.mesh());
   g.update(r.x, geometry::kAngles | geometry::kVolume);
@@ -106,23 +125,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
           {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
           {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
           {"energy", energy},
-          {"measures",
-           {{"area", m.area},
-            {"volume", m.volume},
-            {"reduced_volume", m.reduced_volume},
-            {"delta_a", m.delta_a},
-            {"delta_a_prime", m.delta_a_prime},
-            {"diameter", m.diameter},
-            {"h_min", m.h_min},
-            {"h_max", m.h_max},
-            {"asphericity", m.asphericity_gyration},
-            {"asphericity_inertia", m.asphericity_inertia},
-            {"mean_length", m.mean_length},
-            {"mean_area", m.mean_area},
-            {"mean_curvature", m.mean_curvature},
-            {"dimple_top", m.dimple_top},
-            {"dimple_bottom", m.dimple_bottom},
-            {"mirror_asymmetry", m.mirror_asymmetry}}}};
+          {"measures", measures_json(m)}};
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,

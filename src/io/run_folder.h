@@ -5,6 +5,7 @@
 #include <string>
 
 #include "analysis/shape_class.h"
+#include "analysis/shape_measures.h"
 #include "config/scene.h"
 #include "energy/model.h"
 #include "solver/solver.h"
@@ -19,6 +20,9 @@ std::string output_folder(const std::string& name, const std::string& configured
 
 /// Summary of a finished (or stopped) run; the keys are the stable contract documented in README.
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
+
+/// Every measure of a shape, as summary.json's "measures" object (simulation units).
+nlohmann::json measures_json(const analysis::ShapeMeasures& m);
 
 /// The shape class and its criteria, as summary.json's "shape" object.
 nlohmann::json shape_json(const analysis::ShapeClass& c);
