@@ -42,7 +42,10 @@ TEST(Config, DefaultsAreTheTableIIIBoldValues) {
   EXPECT_EQ(s.model.n, 2);
   EXPECT_EQ(s.model.V0, 93.48);
   EXPECT_EQ(s.model.dA0_prime, 0.259);
-  for (auto law : s.model.law) EXPECT_EQ(law, energy::LawKind::Barrier);
+  for (auto prop :
+       {energy::Property::Spring, energy::Property::Bending, energy::Property::LocalArea, energy::Property::TotalArea,
+        energy::Property::Volume, energy::Property::Ddad, energy::Property::Diad})
+    EXPECT_EQ(s.model.law_of(prop), energy::LawKind::Barrier);  // the paper's seven, nonlinear
 }
 
 TEST(Config, DiscocyteSceneIsThePaperDefaultSet) {

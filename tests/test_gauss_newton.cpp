@@ -47,13 +47,14 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-// Targets at x's own measures, so that every global δ is 0 there.
+// Every global target at x's own measure (from the registry), so that every global δ is 0 there.
 energy::ModelParams at_rest(energy::ModelParams p, const mesh::TriMesh& mesh, const std::vector<double>& x) {
   geometry::Geometry g(mesh);
   g.update(x, geometry::kAngles | geometry::kVolume);
-  p.A0 = g.total_area(), p.V0 = g.volume();
-  p.dA0 = g.delta_a(p.D0), p.dA0_prime = g.delta_a_prime(p.D0, p.diad_smoothing);
   p.ade_khat = energy::AdeKhat::PerStage;
+  const energy::ModelParams measured_with = p;
+  for (const energy::PropertyInfo& i : energy::properties())
+    if (i.make_measure) p.*i.target.member = i.make_measure(measured_with)->value(g);
   return p;
 }
 

@@ -24,7 +24,7 @@ TEST_P(Invariance, EveryTermHasZeroNetForceAndTorqueAndIgnoresRigidMotion) {
         R * Eigen::Vector3d(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2]) + Eigen::Vector3d(0.3, -1.2, 2.0);
     for (int k = 0; k < 3; ++k) moved[3 * i + k] = p[k];
   }
-  for (int t = 0; t < 7; ++t) {
+  for (int t = 0; t < static_cast<int>(model.terms().size()); ++t) {
     SCOPED_TRACE(model.terms()[t]->name());
     const double e = model.evaluate(m.x, g, t).total;
     Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
