@@ -38,8 +38,6 @@ class Geometry {
   bool parallel() const { return parallel_; }
   /// The coordinates of the last update (a copy: the geometry never refers to a caller's array).
   std::span<const double> x() const { return x_; }
-  /// The quantities (Needs bits) the last update computed.
-  unsigned computed() const { return computed_; }
   /// Whether the quantities in `needs` are current at x.
   bool current_at(std::span<const double> x, unsigned needs) const;
   double length(int j) const { return len_[j]; }

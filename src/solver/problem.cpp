@@ -13,8 +13,8 @@ void Problem::set_x(std::vector<double> x) {
 
 const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vector<double>& grad, unsigned mask) {
   grad.resize(x.size());
-  const bool repeat = have_last_ && last_has_grad_ && mask == last_mask_ && x.size() == last_x_.size() &&
-                      std::equal(x.begin(), x.end(), last_x_.begin());
+  const bool repeat =
+      have_last_ && mask == last_mask_ && x.size() == last_x_.size() && std::equal(x.begin(), x.end(), last_x_.begin());
   if (repeat) {
     std::copy(last_grad_.begin(), last_grad_.end(), grad.begin());
     return last_;
@@ -24,20 +24,8 @@ const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vect
   last_x_.assign(x.begin(), x.end());
   last_grad_ = grad;
   last_mask_ = mask;
-  have_last_ = last_has_grad_ = true;
-  return last_;
-}
-
-double Problem::energy(std::span<const double> x, unsigned mask) {
-  if (have_last_ && mask == last_mask_ && std::equal(x.begin(), x.end(), last_x_.begin(), last_x_.end()))
-    return last_.total;
-  ++evaluations_;
-  last_ = model_.evaluate_masked(x, {}, mask);
-  last_x_.assign(x.begin(), x.end());
-  last_mask_ = mask;
   have_last_ = true;
-  last_has_grad_ = false;
-  return last_.total;
+  return last_;
 }
 
 const geometry::Geometry& Problem::geometry_at(std::span<const double> x, unsigned needs) {

@@ -28,11 +28,9 @@ class Problem {
   const std::vector<double>& x() const { return x_; }
   void set_x(std::vector<double> x);
 
-  /// U at x over the terms in `mask` (bit i: model().terms()[i]); ∇U into grad (resized to 3·#V)
-  /// unless want_gradient is false. Counted, except a repeat of the last evaluation.
+  /// U at x over the terms in `mask` (bit i: model().terms()[i]) and ∇U into grad (resized to
+  /// 3·#V). Counted, except a repeat of the last evaluation, which is returned as it was.
   const energy::Evaluation& evaluate(std::span<const double> x, std::vector<double>& grad, unsigned mask = ~0u);
-  /// U alone.
-  double energy(std::span<const double> x, unsigned mask = ~0u);
   long evaluations() const { return evaluations_; }
   /// Counts evaluations made on another problem (a target stage, a resumed run's past) into this one.
   void add_evaluations(long n) { evaluations_ += n; }
@@ -65,7 +63,7 @@ class Problem {
   // The last evaluation.
   std::vector<double> last_x_, last_grad_;
   unsigned last_mask_ = 0;
-  bool have_last_ = false, last_has_grad_ = false;
+  bool have_last_ = false;
   energy::Evaluation last_;
   geometry::Geometry geom_;  // for points the model's own geometry is not at
   std::vector<std::unique_ptr<energy::GlobalMeasure>> measures_;
