@@ -111,103 +111,106 @@ std::unique_ptr<GlobalMeasure> bare(Property prop, M m) {
 // the scene's targets; A0 normalises δΔA, not ΔA0 (only then does Table II come out).
 
 const PropertyInfo kTable[] = {
-    {Property::Spring,
-     "spring",
-     false,
-     LawKind::WlcPow,
-     LawKind::Barrier,
-     kSpringLaws,
-     {"moduli.ks", "shear modulus ks", Dim::Stiffness, &ModelParams::ks},
-     {},
-     [](const ModelParams& p) {
-       return Coefficient{Property::Spring, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, p.alpha_L - 1, p.alpha_U - 1};
-     },
-     spring,
-     nullptr},
-    {Property::Bending,
-     "bending",
-     false,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.kb", "bending modulus kb", Dim::Energy, &ModelParams::kb},
-     {},
-     [](const ModelParams& p) {
-       return Coefficient{Property::Bending, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -p.alpha_U, p.alpha_U};
-     },
-     bending,
-     nullptr},
-    {Property::LocalArea,
-     "local_area",
-     false,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.ka", "local (triangle) area modulus ka", Dim::Stiffness, &ModelParams::ka},
-     {},
-     [](const ModelParams& p) {
-       return Coefficient{Property::LocalArea, p.ka * p.a0, p.alpha_L * p.alpha_L - 1, p.alpha_U * p.alpha_U - 1};
-     },
-     local_area,
-     nullptr},
-    {Property::TotalArea,
-     "total_area",
-     true,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.kA", "total area modulus kA", Dim::Stiffness, &ModelParams::kA},
-     {"targets.A0", "target total area", Dim::Area, &ModelParams::A0},
-     [](const ModelParams& p) {
-       return Coefficient{Property::TotalArea, p.kA * p.A0, p.alpha_L * p.alpha_L - 1, p.alpha_U * p.alpha_U - 1};
-     },
-     total_area,
-     [](const ModelParams&) { return bare(Property::TotalArea, TotalAreaMeasure{}); }},
-    {Property::Volume,
-     "volume",
-     true,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.kv", "volume modulus kv", Dim::Pressure, &ModelParams::kv},
-     {"targets.V0", "target volume", Dim::Volume, &ModelParams::V0},
-     [](const ModelParams& p) {
-       const double aL = p.alpha_L, aU = p.alpha_U;
-       return Coefficient{Property::Volume, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
-     },
-     volume,
-     [](const ModelParams&) { return bare(Property::Volume, VolumeMeasure{}); }},
-    {Property::Ddad,
-     "ddad",
-     true,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.kad", "direction-dependent area-difference (DDAD) modulus kad", Dim::Energy, &ModelParams::kad},
-     {"targets.dA0", "target area difference ΔA0 (DDAD)", Dim::Area, &ModelParams::dA0},
-     [](const ModelParams& p) {
-       return Coefficient{Property::Ddad, M_PI * p.kad * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0 / p.A0,
-                          (p.beta_U - 1) * p.dA0 / p.A0};
-     },
-     ddad,
-     [](const ModelParams& p) { return bare(Property::Ddad, DdadMeasure{p.D0}); }},
-    {Property::Diad,
-     "diad",
-     true,
-     LawKind::Quadratic,
-     LawKind::Barrier,
-     kQuadraticOrBarrier,
-     {"moduli.kad_prime", "direction-independent area-difference (DIAD) modulus kad_prime", Dim::Energy,
-      &ModelParams::kad_prime},
-     {"targets.dA0_prime", "target area difference ΔA0′ (DIAD)", Dim::Area, &ModelParams::dA0_prime},
-     [](const ModelParams& p) {
-       return Coefficient{Property::Diad, M_PI * p.kad_prime * p.A0 / (p.D0 * p.D0),
-                          (p.beta_L - 1) * p.dA0_prime / p.A0, (p.beta_U - 1) * p.dA0_prime / p.A0};
-     },
-     diad,
-     [](const ModelParams& p) {
-       return bare(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing});
-     }},
+    {.property = Property::Spring,
+     .key = "spring",
+     .global = false,
+     .classic = LawKind::WlcPow,
+     .nonlinear = LawKind::Barrier,
+     .laws = kSpringLaws,
+     .modulus = {"moduli.ks", "shear modulus ks", Dim::Stiffness, &ModelParams::ks},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::Spring, 4 / std::sqrt(3.0) * p.ks * p.l0 * p.l0, p.alpha_L - 1, p.alpha_U - 1};
+         },
+     .make = spring},
+    {.property = Property::Bending,
+     .key = "bending",
+     .global = false,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.kb", "bending modulus kb", Dim::Energy, &ModelParams::kb},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::Bending, 8 * std::sqrt(3.0) * M_PI * M_PI * p.kb, -p.alpha_U, p.alpha_U};
+         },
+     .make = bending},
+    {.property = Property::LocalArea,
+     .key = "local_area",
+     .global = false,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.ka", "local (triangle) area modulus ka", Dim::Stiffness, &ModelParams::ka},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::LocalArea, p.ka * p.a0, p.alpha_L * p.alpha_L - 1, p.alpha_U * p.alpha_U - 1};
+         },
+     .make = local_area},
+    {.property = Property::TotalArea,
+     .key = "total_area",
+     .global = true,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.kA", "total area modulus kA", Dim::Stiffness, &ModelParams::kA},
+     .target = {"targets.A0", "target total area", Dim::Area, &ModelParams::A0},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::TotalArea, p.kA * p.A0, p.alpha_L * p.alpha_L - 1, p.alpha_U * p.alpha_U - 1};
+         },
+     .make = total_area,
+     .make_measure = [](const ModelParams&) { return bare(Property::TotalArea, TotalAreaMeasure{}); }},
+    {.property = Property::Volume,
+     .key = "volume",
+     .global = true,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.kv", "volume modulus kv", Dim::Pressure, &ModelParams::kv},
+     .target = {"targets.V0", "target volume", Dim::Volume, &ModelParams::V0},
+     .coefficient =
+         [](const ModelParams& p) {
+           const double aL = p.alpha_L, aU = p.alpha_U;
+           return Coefficient{Property::Volume, p.kv * p.V0, aL * aL * aL - 1, aU * aU * aU - 1};
+         },
+     .make = volume,
+     .make_measure = [](const ModelParams&) { return bare(Property::Volume, VolumeMeasure{}); }},
+    {.property = Property::Ddad,
+     .key = "ddad",
+     .global = true,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.kad", "direction-dependent area-difference (DDAD) modulus kad", Dim::Energy,
+                 &ModelParams::kad},
+     .target = {"targets.dA0", "target area difference ΔA0 (DDAD)", Dim::Area, &ModelParams::dA0},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::Ddad, M_PI * p.kad * p.A0 / (p.D0 * p.D0), (p.beta_L - 1) * p.dA0 / p.A0,
+                              (p.beta_U - 1) * p.dA0 / p.A0};
+         },
+     .make = ddad,
+     .make_measure = [](const ModelParams& p) { return bare(Property::Ddad, DdadMeasure{p.D0}); }},
+    {.property = Property::Diad,
+     .key = "diad",
+     .global = true,
+     .classic = LawKind::Quadratic,
+     .nonlinear = LawKind::Barrier,
+     .laws = kQuadraticOrBarrier,
+     .modulus = {"moduli.kad_prime", "direction-independent area-difference (DIAD) modulus kad_prime", Dim::Energy,
+                 &ModelParams::kad_prime},
+     .target = {"targets.dA0_prime", "target area difference ΔA0′ (DIAD)", Dim::Area, &ModelParams::dA0_prime},
+     .coefficient =
+         [](const ModelParams& p) {
+           return Coefficient{Property::Diad, M_PI * p.kad_prime * p.A0 / (p.D0 * p.D0),
+                              (p.beta_L - 1) * p.dA0_prime / p.A0, (p.beta_U - 1) * p.dA0_prime / p.A0};
+         },
+     .make = diad,
+     .make_measure =
+         [](const ModelParams& p) {
+           return bare(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing});
+         }},
 };
 static_assert(std::size(kTable) == kPropertyCount, "one registry entry per Property");
 

@@ -15,9 +15,9 @@ namespace rbc::energy {
 
 /// One configurable number of a property (its modulus, or a global property's target).
 struct ParamKey {
-  std::string_view key, doc;  // "moduli.ks", "shear modulus (springs)"
-  units::Dim dim;
-  double ModelParams::*member;
+  std::string_view key, doc;  // "moduli.ks", "shear modulus ks"
+  units::Dim dim = units::Dim::None;
+  double ModelParams::*member = nullptr;
 };
 
 struct PropertyInfo {
@@ -27,14 +27,14 @@ struct PropertyInfo {
   LawKind classic, nonlinear;
   std::span<const LawKind> laws;  // the laws a scene may name for it
   ParamKey modulus;
-  ParamKey target;  // global properties only (key empty otherwise)
+  ParamKey target = {};  // global properties only (key empty otherwise)
   /// K (Eq. 27) and the limits δL, δU (Eqs. 21–26) at the scene's parameters.
   Coefficient (*coefficient)(const ModelParams& p);
   /// The term with `law` (one of `laws`). reference: the stress-free geometry that defines the
   /// per-element references l0_j, a0_t; continued: the line-search-safe form of limited laws.
   std::unique_ptr<Term> (*make)(const ModelParams& p, const Geometry& reference, LawKind law, bool continued);
   /// Global properties: the bare measure Q (nullptr for element properties).
-  std::unique_ptr<GlobalMeasure> (*make_measure)(const ModelParams& p);
+  std::unique_ptr<GlobalMeasure> (*make_measure)(const ModelParams& p) = nullptr;
 
   bool allows(LawKind k) const;
 };
