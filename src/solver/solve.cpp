@@ -15,8 +15,10 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   std::optional<energy::Model> pure;
   if (o.method == Method::Verlet || o.method == Method::Ipopt) pure.emplace(continued.with_continuation(false));
   Problem problem(pure ? *pure : continued, x0);
-  Problem line_search(continued, x0);  // the continued problem of the minimiser phases (lbfgs, Ipopt's warm start)
-  Problem& minimiser = pure ? line_search : problem;
+  // Beside a pure problem, the continued one of its minimiser phases (Ipopt's staging and warm start).
+  std::optional<Problem> line_search;
+  if (pure) line_search.emplace(continued, x0);
+  Problem& minimiser = pure ? *line_search : problem;
   Monitor mon(problem, o, hooks.progress);
   Result r;
   // The minimiser starts (lbfgs, and Ipopt's warm phase) approach their targets in stages from far starts; a
@@ -28,7 +30,7 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
     problem.set_x(hooks.resume->x);
   else if (stages > 1)
     problem.set_x(approach_targets(minimiser, x0, o, stages, hooks.progress, note));
-  if (pure) problem.add_evaluations(line_search.evaluations());
+  if (pure) problem.add_evaluations(line_search->evaluations());
   if (hooks.resume && o.method != Method::Lbfgs && o.method != Method::Verlet)
     problem.add_evaluations(hooks.resume->evaluations);
   switch (o.method) {
@@ -59,13 +61,13 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
       // state a cold Ipopt needs far more iterations (level 3: 188 Ipopt iterations, 18 s cold;
       // 3 iterations, 0.5 s warm). Phase 2: Ipopt with A = A0 and V = V0 held exactly.
       if (o.ipopt_warm_start) {
-        const long before = line_search.evaluations();
-        line_search.set_x(problem.x());
-        Monitor warm(line_search, o, hooks.progress);
-        const Result w = lbfgs(line_search, o, {}, warm);
+        const long before = minimiser.evaluations();
+        minimiser.set_x(problem.x());
+        Monitor warm(minimiser, o, hooks.progress);
+        const Result w = lbfgs(minimiser, o, {}, warm);
         problem.set_x(w.x);
-        problem.add_evaluations(line_search.evaluations() - before);
-        note += "warm start: " + std::to_string(line_search.evaluations() - before) + " L-BFGS evaluations (" +
+        problem.add_evaluations(minimiser.evaluations() - before);
+        note += "warm start: " + std::to_string(minimiser.evaluations() - before) + " L-BFGS evaluations (" +
                 w.stop_reason + "); ";
       }
       r = ipopt(problem, o, mon);
