@@ -4,15 +4,18 @@ add_library(rbc_core STATIC
   mesh/shapes.cpp
   mesh/mesh_io.cpp
   util/atomic_file.cpp
+  util/units.cpp
   geometry/geometry.cpp
   geometry/totals.cpp
   geometry/hessians.cpp
   analysis/shape_measures.cpp
   analysis/shape_class.cpp
+  analysis/stretch_measures.cpp
   energy/barrier_integral.cpp
   energy/law.cpp
   energy/parameters.cpp
   energy/registry.cpp
+  energy/load_patches.cpp
   energy/model.cpp
   energy/gradient_check.cpp
 )

@@ -18,6 +18,7 @@ add_executable(rbc_tests
   test_parallel.cpp
   test_shape_class.cpp
   test_gauss_newton.cpp
+  test_load.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <cstdio>
 #include <fstream>
 
 #include "config/scene.h"
@@ -96,26 +97,55 @@ TEST_P(ConfigRefuses, WithFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     BadScenes, ConfigRefuses,
-    ::testing::Values(Refusal{"[moduli]\nks = 600\nkss = 1\n", ":3: key 'moduli.kss': unknown key"},
-                      Refusal{"[modul]\nks = 600\n", ":1: key 'modul': unknown key (did you mean 'moduli'?)"},
-                      Refusal{"[moduli]\nkb = \"48\"\n", ":2: key 'moduli.kb': expected a number, got a string"},
-                      Refusal{"[mesh]\nlevel = 2.5\n", ":2: key 'mesh.level': expected an integer"},
-                      Refusal{"[mesh]\nlevel = 9\n", "key 'mesh.level': value 9 outside [1, 7]"},
-                      Refusal{"[limits]\nalpha_L = 1.0\n", ":2: key 'limits.alpha_L': alpha_L = 1.0"},
-                      Refusal{"[limits]\nalpha_U = 1.0\n", ":2: key 'limits.alpha_U'"},
-                      Refusal{"[limits]\nbeta_L = 1.2\n", ":2: key 'limits.beta_L'"},
-                      Refusal{"[limits]\nbeta_U = 0.5\n", ":2: key 'limits.beta_U'"},
-                      Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
-                      Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
-                      Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
-                      Refusal{"[moduli]\nks = -600.0\n", ":2: key 'moduli.ks'"},
-                      Refusal{"[moduli]\nkv = -1.0\n", ":2: key 'moduli.kv'"},
-                      Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
-                      Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
-                      Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"},
-                      Refusal{"units = \"cgs\"\n", ":1: key 'units'"}, Refusal{"[moduli\nks = 1\n", ":1"},
-                      Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
+    ::testing::Values(
+        Refusal{"[moduli]\nks = 600\nkss = 1\n", ":3: key 'moduli.kss': unknown key"},
+        Refusal{"[modul]\nks = 600\n", ":1: key 'modul': unknown key (did you mean 'moduli'?)"},
+        Refusal{"[moduli]\nkb = \"48\"\n",
+                ":2: key 'moduli.kb': expected a number or a number with one of the units ε"},
+        Refusal{"[load]\nforce = \"50 pounds\"\n",
+                ":2: key 'load.force': expected a number or a number with one of the units ε/µm, eps/um, N, pN"},
+        Refusal{"[load]\naxis = [0, 0, 0]\n", ":2: key 'load.axis': a direction needs a finite, non-zero vector"},
+        Refusal{"[load]\npatch_fraction = 0.6\n",
+                ":2: key 'load.patch_fraction': value 0.6 (simulation units) outside (0.0, 0.5]"},
+        Refusal{"[mesh]\nlevel = 2.5\n", ":2: key 'mesh.level': expected an integer"},
+        Refusal{"[mesh]\nlevel = 9\n", "key 'mesh.level': value 9 outside [1, 7]"},
+        Refusal{"[limits]\nalpha_L = 1.0\n", ":2: key 'limits.alpha_L': alpha_L = 1.0"},
+        Refusal{"[limits]\nalpha_U = 1.0\n", ":2: key 'limits.alpha_U'"},
+        Refusal{"[limits]\nbeta_L = 1.2\n", ":2: key 'limits.beta_L'"},
+        Refusal{"[limits]\nbeta_U = 0.5\n", ":2: key 'limits.beta_U'"},
+        Refusal{"[targets]\nV0 = 200.0\n", ":2: key 'targets.V0': V0 = 200"},
+        Refusal{"[targets]\ndA0 = 0.0\n", ":2: key 'targets.dA0': the nonlinear DDAD term needs dA0 > 0"},
+        Refusal{"[moduli]\nkb = 0.0\n", ":2: key 'moduli.kb': bending modulus kb must be > 0"},
+        Refusal{"[moduli]\nks = -600.0\n", ":2: key 'moduli.ks'"},
+        Refusal{"[moduli]\nkv = -1.0\n", ":2: key 'moduli.kv'"},
+        Refusal{"[model]\nn = 0\n", ":2: key 'model.n': value 0 outside [1, 12]"},
+        Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
+        Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"}, Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
+        Refusal{"[moduli\nks = 1\n", ":1"},
+        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
+
+TEST(Config, LoadSectionSwitchesTheLoadOnWithForcesInAnyUnit) {
+  using energy::Property;
+  EXPECT_FALSE(config::default_scene().model.on(Property::Load));  // off unless a scene names it
+  const auto pn = config::default_scene({"load.force=\"50 pN\"", "load.axis=[0, 3, 4]"});
+  EXPECT_TRUE(pn.model.on(Property::Load));
+  EXPECT_NEAR(pn.model.load_force, 50e-12 / 4.142e-15, 1e-9);  // 1 pN = 1e-12 N / (4.142e-21 J / 1 µm)
+  EXPECT_DOUBLE_EQ(pn.model.load_axis[1], 0.6);
+  EXPECT_DOUBLE_EQ(pn.model.load_axis[2], 0.8);
+  EXPECT_NEAR(config::default_scene({"units=\"SI\"", "load.force=5e-11"}).model.load_force, 50e-12 / 4.142e-15, 1e-9);
+  EXPECT_NEAR(config::default_scene({"load.force=\"12071.5 eps/um\""}).model.load_force, 12071.5, 1e-9);
+  EXPECT_FALSE(config::default_scene({"load.force=100.0", "terms.load=off"}).model.on(Property::Load));
+  // The resolved config (config.toml of a run) reads back to the same load, on or off.
+  for (const auto& s : {pn, config::default_scene()}) {
+    const std::string path = "/tmp/rbc_resolved_" + std::to_string(getpid()) + ".toml";
+    std::ofstream(path) << config::to_toml(s, false);
+    const auto back = config::load_scene(path);
+    EXPECT_EQ(back.model.on(Property::Load), s.model.on(Property::Load));
+    EXPECT_DOUBLE_EQ(back.model.load_force, s.model.load_force);
+    std::remove(path.c_str());
+  }
+}
 
 TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
   // ΔA0 = 0 is meaningful for the quadratic (classic) ADE term; only the barrier needs ΔA0 > 0.

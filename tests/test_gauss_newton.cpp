@@ -66,6 +66,7 @@ TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
       SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
       energy::ModelParams p = test::only(info.property, law);
       p.diad_smoothing = 0.05;  // the exact |θ| has no Hessian at θ = 0
+      p.load_force = 1e4;       // a load is linear in x: no curvature at any force, checked at one
       energy::Model model(m.sfs.mesh, m.x, at_rest(p, m.sfs.mesh, m.x), true);
       const int n = model.dimension();
       const std::vector<double> H = gauss_newton(model, m.x);
@@ -78,8 +79,11 @@ TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
         for (int r = 0; r < n; ++r) fd[r * n + i] = (gp[r] - gm[r]) / (2 * h);
         xp[i] = xm[i] = m.x[i];
       }
-      const double scale = max_abs(H);
+      const double scale = law == energy::LawKind::Linear ? p.load_force : max_abs(H);
       ASSERT_GT(scale, 0);
+      if (law == energy::LawKind::Linear) {
+        EXPECT_EQ(max_abs(H), 0.0);
+      }
       double worst = 0;
       for (std::size_t k = 0; k < H.size(); ++k) worst = std::max(worst, std::abs(H[k] - fd[k]));
       EXPECT_LT(worst / scale, 1e-6);
@@ -152,14 +156,19 @@ TEST(Registry, EveryPropertyInEveryLawPassesTheGradientChecks) {
   for (const energy::PropertyInfo& info : energy::properties())
     for (energy::LawKind law : info.laws) {
       SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
-      energy::Model model(m.sfs.mesh, m.sfs.x, test::only(info.property, law), true);
+      energy::ModelParams p = test::only(info.property, law);
+      p.load_force = 1e4;
+      energy::Model model(m.sfs.mesh, m.sfs.x, p, true);
       ASSERT_EQ(model.terms().size(), 1u);
       EXPECT_EQ(model.terms()[0]->law(), law);
       EXPECT_EQ(model.terms()[0]->global() != nullptr, info.global);
       const energy::GradientCheck c = energy::check_gradient(model, m.x, 0);
       EXPECT_TRUE(std::isfinite(c.energy));
       EXPECT_LT(c.fd_rel_error, 1e-6);
-      EXPECT_NEAR(c.taylor_slope, 2.0, 0.1);
+      if (law == energy::LawKind::Linear)  // a load: the Taylor remainder is round-off at every step
+        EXPECT_TRUE(c.linear);
+      else
+        EXPECT_NEAR(c.taylor_slope, 2.0, 0.1);
     }
 }
 

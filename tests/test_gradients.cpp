@@ -21,7 +21,9 @@ struct Case {
 class EveryTerm : public ::testing::TestWithParam<Case> {};
 
 void check_all_terms(energy::Model& model, const std::vector<double>& x) {
-  ASSERT_EQ(model.terms().size(), energy::properties().size());
+  std::size_t paper_terms = 0;  // every property but the external ones (the load: tests/test_load.cpp)
+  for (const auto& i : energy::properties()) paper_terms += !i.external;
+  ASSERT_EQ(model.terms().size(), paper_terms);
   for (int t = 0; t < static_cast<int>(model.terms().size()); ++t) {
     const energy::GradientCheck c = energy::check_gradient(model, x, t);
     SCOPED_TRACE(c.term);

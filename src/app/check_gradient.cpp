@@ -2,6 +2,7 @@
 // scene's mesh (optionally perturbed, since at a symmetric state many gradients vanish).
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "app/scene_input.h"
 #include "energy/gradient_check.h"
@@ -18,12 +19,15 @@ int check_gradient(const SceneArgs& a, double perturb, double tolerance) {
   bool ok = true;
   for (std::size_t t = 0; t < model.terms().size(); ++t) {
     const energy::GradientCheck c = energy::check_gradient(model, m.start, static_cast<int>(t));
-    const bool pass = c.fd_rel_error < tolerance && std::abs(c.taylor_slope - 2) < 0.25;
+    const bool pass = c.fd_rel_error < tolerance && c.taylor_ok();
     ok = ok && pass;
-    std::printf("%-11s %14.6e %14.6e %11.2e %10.2e %13.3f  %s\n", c.term.c_str(), c.energy, c.directional,
-                c.fd_rel_error, c.fd_step, c.taylor_slope, pass ? "ok" : "FAIL");
+    const std::string slope = c.linear ? "linear" : std::to_string(c.taylor_slope).substr(0, 5);
+    std::printf("%-11s %14.6e %14.6e %11.2e %10.2e %13s  %s\n", c.term.c_str(), c.energy, c.directional,
+                c.fd_rel_error, c.fd_step, slope.c_str(), pass ? "ok" : "FAIL");
   }
-  std::printf("%s (FD tolerance %.1e; Taylor slope must be 2 ± 0.25: the remainder falls 4x per halving)\n",
+  std::printf(
+      "%s (FD tolerance %.1e; Taylor slope must be 2 ± 0.25: the remainder falls 4x per halving; a linear term "
+      "(a load) has its remainder at round-off)\n",
               ok ? "all terms pass" : "SOME TERMS FAIL", tolerance);
   return ok ? kOk : kCheckFailed;
 }

@@ -22,6 +22,7 @@ int coefficients(const SceneArgs& a) {
                 "k̂ n=2 [J]", "k̂ n=3 [J]", "k̂ model [ε]");
   }
   for (const energy::PropertyInfo& i : energy::properties()) {
+    if (i.external) continue;  // a load has no modulus K or limits
     const energy::Property p = i.property;
     const energy::Coefficient c = energy::coefficient(s.model, p);
     const double used = energy::nonlinear_khat(s.model, p);

@@ -54,6 +54,12 @@ std::string toml_double(double v) {
   if (s.find_first_of(".en") == std::string::npos) s += ".0";
   return s;
 }
+std::string toml_triple(const std::array<double, 3>& a) {
+  // Appended piece by piece: the chained operator+ trips GCC 12's -Wrestrict false positive.
+  std::string out = "[";
+  out.append(toml_double(a[0])).append(", ").append(toml_double(a[1])).append(", ").append(toml_double(a[2]));
+  return out.append("]");
+}
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) {
@@ -96,9 +102,19 @@ Entry real(std::string key, std::string doc, Dim dim, Ref ref, double lo, double
   e.dim = dim;
   e.range = (open_lo ? "(" : "[") + toml_double(lo) + ", " + toml_double(hi) + "]";
   e.read = [=](Scene& s, const toml::node& n, const Context& c) {
-    double v = read_number(key, n, c);
-    if (!std::isfinite(v)) c.fail(key, &n, "must be finite");
-    if (c.si) v /= dim_info(dim).si_per_sim;
+    double v;
+    if (auto text = n.value_exact<std::string>()) {  // a number with its unit, "192.7 pN"
+      if (dim == Dim::None || !units::parse_quantity(*text, dim, v))
+        c.fail(key, &n,
+               "expected a number" +
+                   (dim == Dim::None ? std::string()
+                                     : " or a number with one of the units " + units::accepted_units(dim)) +
+                   ", got \"" + *text + "\"");
+    } else {
+      v = read_number(key, n, c);
+      if (!std::isfinite(v)) c.fail(key, &n, "must be finite");
+      if (c.si) v /= dim_info(dim).si_per_sim;
+    }
     if (v < lo || v > hi || (open_lo && v == lo))
       c.fail(key, &n, "value " + toml_double(v) + " (simulation units) outside " + e.range);
     ref(s) = v;
@@ -200,13 +216,27 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
       ref(s)[k] = v;
     }
   };
-  e.show = [=](const Scene& s) {
-    const auto& a = ref(const_cast<Scene&>(s));
-    // Appended piece by piece: the chained operator+ trips GCC 12's -Wrestrict false positive.
-    std::string out = "[";
-    out.append(toml_double(a[0])).append(", ").append(toml_double(a[1])).append(", ").append(toml_double(a[2]));
-    return out.append("]");
+  e.show = [=](const Scene& s) { return toml_triple(ref(const_cast<Scene&>(s))); };
+  return e;
+}
+
+/// A direction: three numbers, not all zero, stored as the unit vector.
+template <class Ref>
+Entry direction(std::string key, std::string doc, Ref ref) {
+  Entry e;
+  e.key = key;
+  e.doc = std::move(doc);
+  e.range = "three numbers, not all 0 (normalised)";
+  e.read = [=](Scene& s, const toml::node& n, const Context& c) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) c.fail(key, &n, "expected an array of three numbers");
+    std::array<double, 3> d;
+    for (int k = 0; k < 3; ++k) d[k] = read_number(key, *a->get(k), c);
+    const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(norm > 0) || !std::isfinite(norm)) c.fail(key, &n, "a direction needs a finite, non-zero vector");
+    for (int k = 0; k < 3; ++k) ref(s)[k] = d[k] / norm;
   };
+  e.show = [=](const Scene& s) { return toml_triple(ref(const_cast<Scene&>(s))); };
   return e;
 }
 
@@ -346,7 +376,7 @@ const std::vector<Entry>& schema() {
       const auto m = i.modulus.member;
       v.push_back(real(
           std::string(i.modulus.key), std::string(i.modulus.doc),
-          i.modulus.dim, [m](Scene & s) -> auto& { return s.model.*m; }, 0, big));
+          i.modulus.dim, [m](Scene & s) -> auto& { return s.model.*m; }, i.external ? -big : 0, big));
     }
     for (const energy::PropertyInfo& i : energy::properties())
       if (!i.target.key.empty()) {
@@ -357,6 +387,18 @@ const std::vector<Entry>& schema() {
       }
     v.push_back(real("spring.x0", "classic WLC–POW: l0/lmax", Dim::None, REF(model.wlc_x0), 0, 1, true));
     v.push_back(integer("spring.q", "classic WLC–POW: exponent of the power-law repulsion", REF(model.pow_q), 1, 8));
+    // The load's geometry (docs/model.md §12); its force is the registry's load.force. Naming any
+    // load.* key switches terms.load on.
+    v.push_back(
+        direction("load.axis", "direction the two contact patches are pulled apart along", REF(model.load_axis)));
+    v.push_back(real("load.patch_fraction",
+                     "fraction of the vertices in each contact patch, taken furthest out along the axis on the "
+                     "reference shape (0.02: about a 2 µm contact at every resolution)",
+                     Dim::None, REF(model.load_patch_fraction), 0, 0.5, true));
+    v.push_back(real("load.contact_diameter",
+                     "> 0: each patch is instead every vertex within half this distance of the reference shape's "
+                     "extreme vertex along the axis",
+                     Dim::Length, REF(model.load_contact_diameter), 0, big));
     SolverEntries solver{v};
     solver::describe_options(solver);
     v.push_back(word("output.dir", "run folder; empty: out/<name> under the current directory", REF(output_dir), {}));
@@ -466,6 +508,7 @@ Scene read_table(toml::table& t, Context& c) {
   check_unknown(t, "", known, sections, c);
   for (const Entry& e : schema())
     if (const toml::node* n = find(t, e.key)) e.read(s, *n, c);
+  if (find(t, "load") && !find(t, "terms.load")) s.terms[static_cast<int>(energy::Property::Load)] = "on";
   for (const energy::PropertyInfo& i : energy::properties()) {
     energy::LawKind law;
     energy::law_from_word(i, s.terms[static_cast<int>(i.property)], s.form, law);  // the schema checked the word
@@ -519,24 +562,31 @@ std::string to_toml(const Scene& s, bool with_docs) {
               ? "# Default scene: the paper's default parameter set (Table III bold values, docs/model.md §1.1).\n"
                 "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"
               : "# Resolved scene, every value in simulation units (l = 1 µm, ε = 4.142e-21 J, m = 1e-9 kg).\n");
-  std::string section;
+  // Sections in the order they first appear in the schema, each written once (TOML forbids a
+  // table twice; load.force comes from the registry, the other load.* keys do not).
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const Entry*>> by_section;
   for (const Entry& e : schema()) {
     const auto dot = e.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : e.key.substr(0, dot);
-    if (sec != section) {
-      out << "\n[" << sec << "]\n";
-      section = sec;
-    }
-    if (with_docs) {
-      const DimInfo d = dim_info(e.dim);
-      out << "# " << e.doc;
-      if (e.dim != Dim::None) out << " [" << d.sim << "; SI: " << d.si << "]";
-      if (!e.range.empty()) out << "  range " << e.range;
-      out << "\n";
-    }
-    const std::string key = dot == std::string::npos ? e.key : e.key.substr(dot + 1);
-    out << key << " = " << (e.key == "units" ? std::string("\"simulation\"") : e.show(s)) << "\n";
+    if (!by_section.count(sec)) order.push_back(sec);
+    by_section[sec].push_back(&e);
   }
+  for (const std::string& sec : order)
+    for (const Entry* entry : by_section[sec]) {
+      const Entry& e = *entry;
+      const auto dot = e.key.rfind('.');
+      if (entry == by_section[sec].front() && !sec.empty()) out << "\n[" << sec << "]\n";
+      if (with_docs) {
+        const DimInfo d = dim_info(e.dim);
+        out << "# " << e.doc;
+        if (e.dim != Dim::None) out << " [" << d.sim << "; SI: " << d.si << "]";
+        if (!e.range.empty()) out << "  range " << e.range;
+        out << "\n";
+      }
+      const std::string key = dot == std::string::npos ? e.key : e.key.substr(dot + 1);
+      out << key << " = " << (e.key == "units" ? std::string("\"simulation\"") : e.show(s)) << "\n";
+    }
   return out.str();
 }
 

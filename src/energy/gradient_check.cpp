@@ -81,6 +81,7 @@ GradientCheck check_gradient(Model& model, std::span<const double> x0, int term,
     out.remainders.push_back(r);
     if (r < 1e3 * roundoff) break;
   }
+  out.linear = out.remainders.size() == 1 && out.remainders.front() < 1e3 * roundoff;
   // The slope of the finest halving whose remainders are still well above round-off.
   out.taylor_slope = NAN;
   for (std::size_t i = 1; i < out.remainders.size(); ++i) {

@@ -1,6 +1,7 @@
 #pragma once
 // Finite-difference and Taylor checks of a term's analytic gradient, shared by the tests and by
 // `rbcshape check-gradient`.
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -18,6 +19,9 @@ struct GradientCheck {
   double fd_step = 0;
   std::vector<double> steps, remainders;  // Taylor: r(h) = |U(x+hd) − U(x) − h g·d|
   double taylor_slope = 0;                // log2 r(h)/r(h/2) over the halvings in the asymptotic range; ≈ 2
+  // r(h) at round-off from the largest step on: U is linear along d (a load) and g·d exact there.
+  bool linear = false;
+  bool taylor_ok() const { return linear || std::abs(taylor_slope - 2) < 0.25; }
 };
 
 /// Checks term `term` (index into model.terms()) at x along `directions` random unit-∞-norm

@@ -16,7 +16,7 @@ namespace rbc::energy {
 
 /// The laws a term may have (each defined below, and one alternative of `Law`); Off: the term is
 /// not built and costs nothing.
-enum class LawKind { Off, Quadratic, Barrier, WlcPow };
+enum class LawKind { Off, Quadratic, Barrier, WlcPow, Linear };
 
 /// Value and first two derivatives of a law at one δ.
 struct LawValue {
@@ -53,6 +53,14 @@ class Continuation {
 struct QuadraticLaw {
   double K;
   LawValue operator()(double d) const { return {0.5 * K * d * d, K * d, K}; }
+  double lower() const { return -kInf; }
+  double upper() const { return kInf; }
+};
+
+/// U = c δ: the potential of a constant generalised force −c (external loads). No limits, no curvature.
+struct LinearLaw {
+  double c;
+  LawValue operator()(double d) const { return {c * d, c, 0}; }
   double lower() const { return -kInf; }
   double upper() const { return kInf; }
 };
@@ -105,7 +113,7 @@ class WlcPowLaw {
   Continuation cont_;
 };
 
-using Law = std::variant<QuadraticLaw, BarrierLaw, WlcPowLaw>;
+using Law = std::variant<QuadraticLaw, BarrierLaw, WlcPowLaw, LinearLaw>;
 
 /// Value of any law (one dispatch; terms dispatch once per evaluation, not per element).
 inline LawValue evaluate(const Law& law, double d) {

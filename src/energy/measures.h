@@ -8,6 +8,7 @@
 // adjoint for the gradient (AdjointSink), or build one element's local gradient for its
 // Gauss–Newton block (LocalGradientSink). The global measures also serve as the constraints of
 // the constrained formulation.
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct AdjointSink {
   void area(int t, double c) { adj.da[t] += c; }
   void edge_area(int j, double c) { adj.ds[j] += c; }  // c·(∇a_A + ∇a_B) of edge j's faces
   void volume(double c) { adj.dV += c; }
+  void coordinate(int v, const double* e, double c) {
+    for (int k = 0; k < 3; ++k) adj.dx[3 * v + k] += c * e[k];
+  }
 };
 
 /// The gradient of one element's δ with respect to its (at most four) vertices.
@@ -70,6 +74,7 @@ struct LocalGradientSink {
     area(g.mesh().edges()[j].fa, c);
     area(g.mesh().edges()[j].fb, c);
   }
+  void coordinate(int v, const double* e, double c) { out.add(v, e, c); }
 };
 
 /// δ_j = l_j / l0_j − 1 (springs).
@@ -180,6 +185,28 @@ struct DiadMeasure {
       s.length(j, c * D0 * geometry::smooth_abs(g.angle(j), eps));
       s.angle(j, c * D0 * g.length(j) * geometry::smooth_sign(g.angle(j), eps));
     }
+  }
+};
+
+/// S = (x̄₊ − x̄₋)·ê: how far apart along the unit axis ê the centroids of two vertex patches lie
+/// (the contact regions of an external load, docs/model.md §12). Linear in x: ∂S/∂x_v = ±ê/|P±|.
+struct PatchSeparation {
+  std::vector<int> plus, minus;
+  std::array<double, 3> axis;
+  static constexpr unsigned needs = geometry::kCoordinates;
+  double value(const Geometry& g) const { return centroid(g, plus) - centroid(g, minus); }
+  template <class Sink>
+  void chain(const Geometry&, double c, Sink& s) const {
+    for (int v : plus) s.coordinate(v, axis.data(), c / plus.size());
+    for (int v : minus) s.coordinate(v, axis.data(), -c / minus.size());
+  }
+
+ private:
+  double centroid(const Geometry& g, const std::vector<int>& patch) const {
+    double sum = 0;
+    for (int v : patch)
+      for (int k = 0; k < 3; ++k) sum += g.x()[3 * v + k] * axis[k];
+    return sum / patch.size();
   }
 };
 

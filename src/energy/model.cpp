@@ -22,7 +22,7 @@ Model::Model(const mesh::TriMesh& mesh, std::span<const double> reference_x, con
       needs_ |= t->needs();
       terms_.push_back(std::move(t));
     }
-  adj_.reset(mesh);
+  adj_.reset(mesh, needs_);
 }
 
 Evaluation Model::evaluate(std::span<const double> x, std::span<double> grad, int only_term) {
@@ -42,6 +42,7 @@ Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> g
     std::fill(adj_.dtheta.begin(), adj_.dtheta.end(), 0.0);
     std::fill(adj_.da.begin(), adj_.da.end(), 0.0);
     std::fill(adj_.ds.begin(), adj_.ds.end(), 0.0);
+    std::fill(adj_.dx.begin(), adj_.dx.end(), 0.0);
     adj_.dV = 0;
   }
   for (std::size_t i = 0; i < terms_.size(); ++i) {

@@ -62,7 +62,7 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
          "beta_U = " + v(p.beta_U) + " must be > 1: the target area difference must be inside its limits");
   }
   for (const PropertyInfo& i : properties())
-    need(!on(i.property) || p.*i.modulus.member > 0, i.modulus.key.data(),
+    need(!on(i.property) || i.external || p.*i.modulus.member > 0, i.modulus.key.data(),
          std::string(i.modulus.doc) + " must be > 0 (or switch terms." + std::string(i.key) + " off)");
   need(!nonlinear(Property::Ddad) || p.dA0 > 0, "targets.dA0",
        "the nonlinear DDAD term needs dA0 > 0 (its limits are multiples of dA0), got " + v(p.dA0));
@@ -85,6 +85,14 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
   need(p.diad_smoothing >= 0, "model.diad_smoothing", "DIAD smoothing must be >= 0");
   need(p.wlc_x0 > 0 && p.wlc_x0 < 1, "spring.x0", "WLC x0 = l0/lmax must lie in (0, 1)");
   need(p.pow_q >= 1, "spring.q", "POW exponent q must be >= 1");
+  if (on(Property::Load)) {
+    need(std::isfinite(p.load_force), "load.force", "the force must be finite");
+    const auto& e = p.load_axis;
+    need(std::abs(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] - 1) < 1e-12, "load.axis", "the axis must be a unit vector");
+    need(p.load_contact_diameter > 0 || (p.load_patch_fraction > 0 && p.load_patch_fraction < 0.5),
+         "load.patch_fraction",
+         "the fraction of vertices in each patch must lie in (0, 0.5), got " + v(p.load_patch_fraction));
+  }
   return out;
 }
 

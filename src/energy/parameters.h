@@ -11,10 +11,11 @@
 
 namespace rbc::energy {
 
-/// The seven geometric properties of Tan's model, one energy term each (registry.h lists them).
-enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad };
-inline constexpr int kPropertyCount = static_cast<int>(Property::Diad) + 1;
-/// Config key of a property ("spring", "bending", "local_area", "total_area", "volume", "ddad", "diad").
+/// The seven geometric properties of Tan's model, one energy term each, and the external terms a
+/// scene may add (Load: a stretching force on two contact patches); registry.h lists them.
+enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad, Load };
+inline constexpr int kPropertyCount = static_cast<int>(Property::Load) + 1;
+/// Config key of a property ("spring", "bending", …, "diad", "load").
 std::string_view property_key(Property p);
 
 /// What a scene's terms.X = "on" means: each property's classic law or its nonlinear one (registry.h).
@@ -29,8 +30,9 @@ enum class AdeKhat { Fixed, PerStage, Hybrid };
 enum class ElementSizes { Mesh, Given };
 
 struct ModelParams {
-  std::array<LawKind, kPropertyCount> law = all(LawKind::Barrier);  // a property off by default: LawKind::Off here
-  int n = 2;                                                        // power n̂ of the nonlinear law
+  // The paper's seven on in their nonlinear form; external terms off until a scene names them.
+  std::array<LawKind, kPropertyCount> law = default_laws();
+  int n = 2;  // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
   AdeKhat ade_khat = AdeKhat::Fixed;
@@ -49,15 +51,22 @@ struct ModelParams {
   // Classic WLC–POW spring (docs/model.md §4.1).
   double wlc_x0 = 1.0 / 2.2;
   int pow_q = 1;
+  // External load (docs/model.md §12): total force F (ε/l) pulling two contact patches apart
+  // along the unit axis; a patch is a fraction of the vertices at each end of the reference
+  // shape, or the vertices within contact_diameter/2 (l) of its extreme vertex when that is > 0.
+  double load_force = 0;
+  std::array<double, 3> load_axis = {1, 0, 0};
+  double load_patch_fraction = 0.02, load_contact_diameter = 0;
 
   LawKind law_of(Property p) const { return law[static_cast<int>(p)]; }
   bool on(Property p) const { return law_of(p) != LawKind::Off; }
   void set_law(Property p, LawKind k) { law[static_cast<int>(p)] = k; }
 
  private:
-  static constexpr std::array<LawKind, kPropertyCount> all(LawKind k) {
+  static constexpr std::array<LawKind, kPropertyCount> default_laws() {
     std::array<LawKind, kPropertyCount> a{};
-    a.fill(k);
+    a.fill(LawKind::Barrier);
+    a[static_cast<int>(Property::Load)] = LawKind::Off;
     return a;
   }
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "energy/load_patches.h"
 #include "energy/term_templates.h"
 
 namespace rbc::energy {
@@ -14,6 +15,7 @@ using units::Dim;
 // quadratic law on a nonlinear measure is the barrier law's own linearisation, (K/2) δ².
 constexpr LawKind kQuadraticOrBarrier[] = {LawKind::Quadratic, LawKind::Barrier};
 constexpr LawKind kSpringLaws[] = {LawKind::Quadratic, LawKind::Barrier, LawKind::WlcPow};
+constexpr LawKind kLinearOnly[] = {LawKind::Linear};
 
 // The law of kind k for a property with coefficient c: the classic quadratic (K/2) δ², or Tan's
 // barrier with k̂ from Eq. 28 (under the ADE rule of model.ade_khat).
@@ -99,6 +101,17 @@ std::unique_ptr<Term> ddad(const ModelParams& p, const Geometry&, LawKind k, boo
 }
 std::unique_ptr<Term> diad(const ModelParams& p, const Geometry&, LawKind k, bool continued) {
   return global_term(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing}, p, k, continued, p.A0);
+}
+
+// The load: U = −F S with S the separation of the contact patches along the axis, chosen on the
+// reference shape so that every force of a study pulls on the same vertices.
+PatchSeparation patch_separation(const ModelParams& p, const Geometry& ref) {
+  ContactPatches c = contact_patches(ref.x(), p.load_axis, p.load_patch_fraction, p.load_contact_diameter);
+  return PatchSeparation{std::move(c.plus), std::move(c.minus), p.load_axis};
+}
+std::unique_ptr<Term> load(const ModelParams& p, const Geometry& ref, LawKind k, bool) {
+  return std::make_unique<GlobalTermOf<PatchSeparation>>(Property::Load, k, patch_separation(p, ref),
+                                                         LinearLaw{-p.load_force}, 0.0, 1.0);
 }
 
 template <class M>
@@ -211,13 +224,29 @@ const PropertyInfo kTable[] = {
          [](const ModelParams& p) {
            return bare(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing});
          }},
+    {.property = Property::Load,
+     .key = "load",
+     .global = true,
+     .classic = LawKind::Linear,
+     .nonlinear = LawKind::Linear,
+     .laws = kLinearOnly,
+     .modulus = {"load.force", "total stretching force F on each contact patch (pN: 1 pN = 241.43 ε/µm)", Dim::Force,
+                 &ModelParams::load_force},
+     // No linear modulus or limits: a constant force has none (docs/model.md §12).
+     .coefficient =
+         [](const ModelParams&) {
+           return Coefficient{Property::Load, 0, -kInf, kInf};
+         },
+     .make = load,
+     .external = true},
 };
 static_assert(std::size(kTable) == kPropertyCount, "one registry entry per Property");
 
 constexpr std::pair<LawKind, std::string_view> kLawKeys[] = {{LawKind::Off, "off"},
                                                              {LawKind::Quadratic, "quadratic"},
                                                              {LawKind::Barrier, "barrier"},
-                                                             {LawKind::WlcPow, "wlc_pow"}};
+                                                             {LawKind::WlcPow, "wlc_pow"},
+                                                             {LawKind::Linear, "linear"}};
 
 }  // namespace
 
@@ -266,7 +295,8 @@ void set_form(ModelParams& p, Property prop, TermForm form) {
 }
 
 void set_form(ModelParams& p, TermForm form) {
-  for (const PropertyInfo& i : properties()) set_form(p, i.property, form);
+  for (const PropertyInfo& i : properties())
+    if (!i.external) set_form(p, i.property, form);
 }
 
 std::unique_ptr<Term> make_term(Property prop, const ModelParams& p, const Geometry& ref, bool continued) {

@@ -35,6 +35,9 @@ struct PropertyInfo {
   std::unique_ptr<Term> (*make)(const ModelParams& p, const Geometry& reference, LawKind law, bool continued);
   /// Global properties: the bare measure Q (nullptr for element properties).
   std::unique_ptr<GlobalMeasure> (*make_measure)(const ModelParams& p) = nullptr;
+  /// An external term (a load): not one of the paper's properties, so not set by model.form, off
+  /// unless a scene names it, and its "modulus" (a force) may take any value.
+  bool external = false;
 
   bool allows(LawKind k) const;
 };
@@ -49,7 +52,7 @@ std::string_view law_key(LawKind k);
 /// nonlinear, or a law's own name; false if the word is not one the property accepts.
 bool law_from_word(const PropertyInfo& info, std::string_view word, TermForm form, LawKind& out);
 
-/// Sets every property's law to its classic or nonlinear one.
+/// Sets every property's law to its classic or nonlinear one (external terms keep theirs).
 void set_form(ModelParams& p, TermForm form);
 void set_form(ModelParams& p, Property prop, TermForm form);
 

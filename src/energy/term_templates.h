@@ -125,7 +125,7 @@ class GlobalMeasureOf final : public GlobalMeasure {
   double value(const Geometry& g) const override { return m_.value(g); }
   void gradient(const Geometry& g, std::span<double> out) const override {
     Adjoint adj;
-    adj.reset(g.mesh());
+    adj.reset(g.mesh(), M::needs);
     AdjointSink sink{adj};
     m_.chain(g, 1.0, sink);
     std::fill(out.begin(), out.end(), 0.0);

@@ -25,7 +25,11 @@ inline void axpy(double s, const double* a, double* out) {
 
 }  // namespace
 
-void Adjoint::reset(const mesh::TriMesh& m) {
+void Adjoint::reset(const mesh::TriMesh& m, unsigned needs) {
+  if (needs & kCoordinates)
+    dx.assign(3 * m.num_vertices(), 0.0);
+  else
+    dx.clear();
   dl.assign(m.num_edges(), 0.0);
   dtheta.assign(m.num_edges(), 0.0);
   ds.assign(m.num_edges(), 0.0);
@@ -50,6 +54,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   x_.assign(x.begin(), x.end());
   if (needs & kAngles) needs |= kAreas | kLengths;
   computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
+  computed_ |= kCoordinates;                                                  // x_ is always current
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
   if (needs & kLengths)
@@ -182,6 +187,7 @@ void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
         cross(&x_[3 * q], &x_[3 * r], c3);
         axpy(adj.dV / 6.0, c3, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
       }
+  for (std::size_t i = 0; i < adj.dx.size(); ++i) g[i] += adj.dx[i];
 }
 
 }  // namespace rbc::geometry

@@ -15,7 +15,8 @@
 namespace rbc::geometry {
 
 /// Which primitive quantities an evaluation needs (bitmask; absent terms add nothing).
-enum Needs : unsigned { kLengths = 1, kAreas = 2, kAngles = 4, kVolume = 8 };
+// kCoordinates: the term depends on vertex positions directly (an external load), through Adjoint::dx.
+enum Needs : unsigned { kLengths = 1, kAreas = 2, kAngles = 4, kVolume = 8, kCoordinates = 16 };
 
 /// ∂U/∂(primitive): one entry per edge (l, θ), per face (a), and the volume.
 struct Adjoint {
@@ -23,7 +24,10 @@ struct Adjoint {
   // per-edge term writes only its own entries and the edge loop can run in parallel.
   std::vector<double> dl, dtheta, da, ds;
   double dV = 0;
-  void reset(const mesh::TriMesh& m);
+  // ∂U/∂x of terms that depend on the coordinates themselves (3·#V); empty when none does, so
+  // that a model without such a term never touches it.
+  std::vector<double> dx;
+  void reset(const mesh::TriMesh& m, unsigned needs = 0);
 };
 
 class Geometry {

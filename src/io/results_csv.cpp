@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "analysis/shape_class.h"
+#include "energy/registry.h"
 #include "io/run_folder.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
@@ -24,7 +25,7 @@ const char* kMeasures[] = {"area",           "volume",
                            "mean_length",    "mean_area",
                            "mean_curvature", "dimple_top",
                            "dimple_bottom",  "mirror_asymmetry"};
-const char* kTerms[] = {"spring", "bending", "local_area", "total_area", "volume", "ddad", "diad"};
+const char* kLoad[] = {"force_pN", "axial_diameter", "transverse_diameter", "patch_separation"};
 
 std::string csv_field(std::string s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -74,7 +75,8 @@ void write_results(const std::string& path, const config::Study& study, const st
          "worst_limit_fraction,worst_limit_term,pinned_edges,self_intersections";
   for (const char* m : kMeasures) out << ',' << m;
   out << ",energy_total";
-  for (const char* t : kTerms) out << ",energy_" << t;
+  for (const energy::PropertyInfo& t : energy::properties()) out << ",energy_" << t.key;
+  for (const char* l : kLoad) out << ",load_" << l;
   out << ",class,subclass,spicules,concave_regions,cup_depth,cup_opening,crenation,h_max_dimensionless,"
          "h_min_dimensionless,roughness,note\n";
 
@@ -102,7 +104,8 @@ void write_results(const std::string& path, const config::Study& study, const st
         << number(at("self_intersections"));
     for (const char* m : kMeasures) out << ',' << number(at("measures", m));
     out << ',' << number(at("energy", "total"));
-    for (const char* t : kTerms) out << ',' << number(at("energy", t));
+    for (const energy::PropertyInfo& t : energy::properties()) out << ',' << number(at("energy", std::string(t.key)));
+    for (const char* l : kLoad) out << ',' << number(at("load", l));
     // The class is computed here from final.ply, so a rerun of a finished sweep re-classifies.
     std::string shape = ",NA,NA,NA,NA,NA,NA,NA,NA,NA,NA";
     if (s.is_object() && fs::exists(dir / "final.ply")) {

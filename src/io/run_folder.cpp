@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "analysis/shape_measures.h"
+#include "analysis/stretch_measures.h"
+#include "energy/load_patches.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
@@ -92,6 +94,45 @@ nlohmann::json measures_json(const analysis::ShapeMeasures& m) {
           {"mirror_asymmetry", m.mirror_asymmetry}};
 }
 
+namespace {
+
+energy::ContactPatches patches_of(const energy::Model& model) {
+  const energy::ModelParams& p = model.params();
+  return energy::contact_patches(model.reference(), p.load_axis, p.load_patch_fraction, p.load_contact_diameter);
+}
+
+// docs/model.md §12: the load and what the experiment measures of the stretched cell.
+nlohmann::json load_json(const energy::Model& model, const geometry::Geometry& g) {
+  const energy::ModelParams& p = model.params();
+  const energy::ContactPatches patches = patches_of(model);
+  auto area_of = [&](const std::vector<int>& patch) {  // Σ of the patch vertices' areas (a third of each face)
+    std::vector<char> in(model.mesh().num_vertices(), 0);
+    for (int v : patch) in[v] = 1;
+    double a = 0;
+    for (int t = 0; t < model.mesh().num_faces(); ++t)
+      for (int v : model.mesh().faces()[t]) a += in[v] ? g.area(t) / 3 : 0;
+    return a;
+  };
+  auto centroid = [&](const std::vector<int>& patch) {
+    double c = 0;
+    for (int v : patch)
+      for (int k = 0; k < 3; ++k) c += g.x()[3 * v + k] * p.load_axis[k];
+    return c / patch.size();
+  };
+  const analysis::StretchDiameters d = analysis::stretch_diameters(g.x(), p.load_axis);
+  const double per_pN = 1e-12 / units::dim_info(units::Dim::Force).si_per_sim;
+  return {{"force", p.load_force},
+          {"force_pN", p.load_force / per_pN},
+          {"axis", p.load_axis},
+          {"patch_vertices", {patches.plus.size(), patches.minus.size()}},
+          {"patch_area", {area_of(patches.plus), area_of(patches.minus)}},
+          {"patch_separation", centroid(patches.plus) - centroid(patches.minus)},
+          {"axial_diameter", d.axial},
+          {"transverse_diameter", d.transverse}};
+}
+
+}  // namespace
+
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r) {
   geometry::Geometry g(model.mesh());
   g.update(r.x, geometry::kAngles | geometry::kVolume);
@@ -101,31 +142,35 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
   int pinned = 0;  // docs/model.md §6: edges stuck on the |θ| kink
   for (int j = 0; j < model.mesh().num_edges(); ++j) pinned += std::abs(g.angle(j)) < 1e-5;
-  return {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
-          {"units", "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm"},
-          {"scene", s.source},
-          {"name", s.name},
-          {"solver", solver::method_name(r.method)},
-          {"vertices", model.mesh().num_vertices()},
-          {"converged", r.converged},
-          {"stop_reason", r.stop_reason},
-          {"message", r.message},
-          {"iterations", r.iterations},
-          {"evaluations", r.evaluations},
-          {"factorizations", r.factorizations},
-          {"wall_time_s", r.wall_time},
-          {"residuals",
-           {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
-            {"gtol", s.solver.gtol},
-            {"relative_change_global", r.e_global},
-            {"relative_change_local", r.e_local}}},
-          {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
-          {"pinned_edges", pinned},
-          // The model has no self-avoidance: deep cups and tubes may pass through themselves.
-          {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
-          {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
-          {"energy", energy},
-          {"measures", measures_json(m)}};
+  nlohmann::json out = {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
+                        {"units",
+                         "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, force "
+                         "ε/µm (1 pN = 241.43 ε/µm)"},
+                        {"scene", s.source},
+                        {"name", s.name},
+                        {"solver", solver::method_name(r.method)},
+                        {"vertices", model.mesh().num_vertices()},
+                        {"converged", r.converged},
+                        {"stop_reason", r.stop_reason},
+                        {"message", r.message},
+                        {"iterations", r.iterations},
+                        {"evaluations", r.evaluations},
+                        {"factorizations", r.factorizations},
+                        {"wall_time_s", r.wall_time},
+                        {"residuals",
+                         {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
+                          {"gtol", s.solver.gtol},
+                          {"relative_change_global", r.e_global},
+                          {"relative_change_local", r.e_local}}},
+                        {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
+                        {"pinned_edges", pinned},
+                        // The model has no self-avoidance: deep cups and tubes may pass through themselves.
+                        {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
+                        {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
+                        {"energy", energy},
+                        {"measures", measures_json(m)}};
+  if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
+  return out;
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
@@ -153,6 +198,13 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
     std::vector<double> e(nv, 0.0);
     t->vertex_energies(g, e);
     point.push_back({"energy_" + t->name(), 1, std::move(e)});
+  }
+  if (s.model.on(energy::Property::Load)) {  // +1 / −1 on the two contact patches, 0 elsewhere
+    std::vector<double> patch(nv, 0.0);
+    const energy::ContactPatches c = patches_of(model);
+    for (int v : c.plus) patch[v] = 1;
+    for (int v : c.minus) patch[v] = -1;
+    point.push_back({"load_patch", 1, std::move(patch)});
   }
   std::vector<double> areas(model.mesh().num_faces());
   for (int t = 0; t < model.mesh().num_faces(); ++t) areas[t] = g.area(t);

@@ -3,6 +3,8 @@
 // dimension of a configurable quantity, which says how SI input is converted and which unit the
 // documentation names. Every layer that declares configurable values uses it; none converts.
 #include <cmath>
+#include <string>
+#include <string_view>
 
 namespace rbc::units {
 
@@ -45,5 +47,13 @@ inline DimInfo dim_info(Dim d) {
   }
   return {"", "", 1};
 }
+
+/// A quantity written with its unit, "192.7 pN" or "600 eps/um^2", in simulation units. Accepted
+/// units: the simulation unit (ASCII spellings eps, um, ^2, ^3 too), the SI unit, and for force,
+/// stiffness, energy, pressure, length and time the SI unit with a prefix p n u µ m k.
+/// False if the text is not a number followed by one of them.
+bool parse_quantity(std::string_view text, Dim d, double& sim_value);
+/// The accepted unit spellings of d, for error messages ("µm, um, m, pm, nm, …").
+std::string accepted_units(Dim d);
 
 }  // namespace rbc::units
