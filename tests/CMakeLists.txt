@@ -59,9 +59,11 @@ rbc_cli_test(run_resumed "resumed: verlet energy equal" "${CMAKE_CURRENT_SOURCE_
 rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.element_sizes=given|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
+# The stretch: a level-3 discocyte pulled with 50 pN converges and reports both diameters.
+rbc_cli_test(run_stretched "load: F = 50 pN on 13 \\+ 13 patch vertices; D_A = 1[0-9]\\.[0-9]+ µm, D_T = [4-7]\\.[0-9]+ µm" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|load.force=\"50 pN\"|--out|${CMAKE_CURRENT_BINARY_DIR}/stretched")
 rbc_cli_test(config_defaults "kad_prime = 180" "${RBC}|config|--defaults")
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
-rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number, got a string" "${RBC}|energy|${D}/bad_wrong_type.toml")
+rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number or a number with one of the units ε, eps, J, pJ" "${RBC}|energy|${D}/bad_wrong_type.toml")
 rbc_cli_refuses(alpha_L "bad_alpha_L.toml:3: key 'limits.alpha_L'.*must lie in \\(0, 1\\)" "${RBC}|energy|${D}/bad_alpha_L.toml")
 rbc_cli_refuses(alpha_U "--set limits.alpha_U: key 'limits.alpha_U'.*must be > 1" "${RBC}|energy|${C}/discocyte.toml|--set|limits.alpha_U=0.9")
 rbc_cli_refuses(parse_error "bad_syntax.toml:2" "${RBC}|energy|${D}/bad_syntax.toml")

@@ -141,11 +141,17 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   return ex;
 }
 
-void print_outcome(const solver::Result& r, const std::string& dir) {
+void print_outcome(const solver::Result& r, const std::string& dir, const nlohmann::json& summary) {
   std::fprintf(stderr, "%s: %s (%s) after %ld iterations, %ld evaluations, %.2f s; |g|∞ = %.3e ε/µm%s%s\n",
                std::string(solver::method_name(r.method)).c_str(), r.converged ? "converged" : "NOT CONVERGED",
                r.stop_reason.c_str(), r.iterations, r.evaluations, r.wall_time, r.gnorm_inf,
                r.message.empty() ? "" : "; ", r.message.c_str());
+  if (summary.contains("load")) {
+    const nlohmann::json& l = summary["load"];
+    std::fprintf(stderr, "load: F = %.4g pN on %d + %d patch vertices; D_A = %.4f µm, D_T = %.4f µm\n",
+                 l["force_pN"].get<double>(), l["patch_vertices"][0].get<int>(), l["patch_vertices"][1].get<int>(),
+                 l["axial_diameter"].get<double>(), l["transverse_diameter"].get<double>());
+  }
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }
 
@@ -155,8 +161,8 @@ int run(const RunArgs& a) {
   std::string dir = a.resume;
   if (dir.empty()) dir = io::run_folder(load(a.scene), a.out);
   Execution ex = execute(a, a.solver, dir);
-  io::write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
-  if (!a.quiet) print_outcome(ex.result, dir);
+  const nlohmann::json summary = io::write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
+  if (!a.quiet) print_outcome(ex.result, dir, summary);
   return run_exit_code(ex.result);
 }
 

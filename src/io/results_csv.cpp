@@ -69,14 +69,24 @@ void write_results(const std::string& path, const config::Study& study, const st
   out << "# rbcshape " << kVersion << " (" << kGitDescribe << ") sweep of " << study.source << "\n";
   out << "# units: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, time s;"
          " each case's resolved config is cases/<case>/config.toml\n";
+  // The load's columns only when some case has a load (they would be NA in every other study).
+  bool loaded = false;
+  for (const config::StudyCase& c : study.cases) {
+    const nlohmann::json s = read_summary((fs::path(cases_dir) / c.name).string());
+    loaded = loaded || (s.is_object() && s.contains("load"));
+  }
+  std::vector<std::string> terms;
+  for (const energy::PropertyInfo& t : energy::properties())
+    if (!t.external || loaded) terms.emplace_back(t.key);
   out << "case,start_from";
   for (const auto& k : study.inputs) out << ',' << k;
   out << ",status,stop_reason,exit_code,converged,iterations,evaluations,wall_time_s,gradient_inf_norm,"
          "worst_limit_fraction,worst_limit_term,pinned_edges,self_intersections";
   for (const char* m : kMeasures) out << ',' << m;
   out << ",energy_total";
-  for (const energy::PropertyInfo& t : energy::properties()) out << ",energy_" << t.key;
-  for (const char* l : kLoad) out << ",load_" << l;
+  for (const std::string& t : terms) out << ",energy_" << t;
+  if (loaded)
+    for (const char* l : kLoad) out << ",load_" << l;
   out << ",class,subclass,spicules,concave_regions,cup_depth,cup_opening,crenation,h_max_dimensionless,"
          "h_min_dimensionless,roughness,note\n";
 
@@ -104,8 +114,9 @@ void write_results(const std::string& path, const config::Study& study, const st
         << number(at("self_intersections"));
     for (const char* m : kMeasures) out << ',' << number(at("measures", m));
     out << ',' << number(at("energy", "total"));
-    for (const energy::PropertyInfo& t : energy::properties()) out << ',' << number(at("energy", std::string(t.key)));
-    for (const char* l : kLoad) out << ',' << number(at("load", l));
+    for (const std::string& t : terms) out << ',' << number(at("energy", t));
+    if (loaded)
+      for (const char* l : kLoad) out << ',' << number(at("load", l));
     // The class is computed here from final.ply, so a rerun of a finished sweep re-classifies.
     std::string shape = ",NA,NA,NA,NA,NA,NA,NA,NA,NA,NA";
     if (s.is_object() && fs::exists(dir / "final.ply")) {
