@@ -1,6 +1,7 @@
 // The Gauss–Newton blocks, the shared backbone of the L-BFGS preconditioner and Ipopt's Hessian,
 // against finite differences, for every property of the registry in every law it allows.
-// GN = Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (+ the global terms' rank-one parts). Where every δ_e = 0 the
+// GN = Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (+ the springs' tension part w_e U′ ∇²δ_e where U′ > 0, + the
+// global terms' rank-one parts). Where every δ_e = 0 the
 // exact Hessian Σ w (U″ ∇δ∇δᵀ + U′ ∇²δ) is GN itself (U′(0) = 0), so GN is checked against the
 // central-difference Hessian of the analytic gradient there; bending, whose δ is not 0 at any
 // closed reference, is checked against ∇δ_j from central differences of its measure instead.
@@ -47,6 +48,20 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
+// The Hessian of U at x by central differences of the analytic gradient (h = 1e-6 µm).
+std::vector<double> fd_hessian(energy::Model& model, const std::vector<double>& x) {
+  const int n = model.dimension();
+  std::vector<double> xp = x, xm = x, gp(n), gm(n), fd(static_cast<std::size_t>(n) * n);
+  const double h = 1e-6;
+  for (int i = 0; i < n; ++i) {
+    xp[i] += h, xm[i] -= h;
+    model.evaluate(xp, gp), model.evaluate(xm, gm);
+    for (int r = 0; r < n; ++r) fd[r * n + i] = (gp[r] - gm[r]) / (2 * h);
+    xp[i] = xm[i] = x[i];
+  }
+  return fd;
+}
+
 // Every global target at x's own measure (from the registry), so that every global δ is 0 there.
 energy::ModelParams at_rest(energy::ModelParams p, const mesh::TriMesh& mesh, const std::vector<double>& x) {
   geometry::Geometry g(mesh);
@@ -68,17 +83,7 @@ TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
       p.diad_smoothing = 0.05;  // the exact |θ| has no Hessian at θ = 0
       p.load_force = 1e4;       // a load is linear in x: no curvature at any force, checked at one
       energy::Model model(m.sfs.mesh, m.x, at_rest(p, m.sfs.mesh, m.x), true);
-      const int n = model.dimension();
-      const std::vector<double> H = gauss_newton(model, m.x);
-      std::vector<double> xp = m.x, xm = m.x, gp, gm, fd(H.size());
-      gp.resize(n), gm.resize(n);
-      const double h = 1e-6;
-      for (int i = 0; i < n; ++i) {
-        xp[i] += h, xm[i] -= h;
-        model.evaluate(xp, gp), model.evaluate(xm, gm);
-        for (int r = 0; r < n; ++r) fd[r * n + i] = (gp[r] - gm[r]) / (2 * h);
-        xp[i] = xm[i] = m.x[i];
-      }
+      const std::vector<double> H = gauss_newton(model, m.x), fd = fd_hessian(model, m.x);
       const double scale = law == energy::LawKind::Linear ? p.load_force : max_abs(H);
       ASSERT_GT(scale, 0);
       if (law == energy::LawKind::Linear) {
@@ -88,6 +93,23 @@ TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
       for (std::size_t k = 0; k < H.size(); ++k) worst = std::max(worst, std::abs(H[k] - fd[k]));
       EXPECT_LT(worst / scale, 1e-6);
     }
+  }
+}
+
+// Every spring stretched by the same 20 % (the reference scaled by 1.2): U′ > 0 and U″ > 0 on every
+// spring, so the exact Hessian Σ w (U″ ∇δ∇δᵀ + U′ ∇²δ) is what the blocks must give, tension part
+// included (without it a stretched membrane has no transverse stiffness in Ipopt's Hessian).
+TEST(GaussNewton, SpringsUnderTensionCarryTheirExactHessian) {
+  const test::PerturbedSfs m(1, 0.02, 3);
+  std::vector<double> x = m.x;
+  for (double& c : x) c *= 1.2;
+  for (energy::LawKind law : energy::info(energy::Property::Spring).laws) {
+    SCOPED_TRACE(std::string(energy::law_key(law)));
+    energy::Model model(m.sfs.mesh, m.x, test::only(energy::Property::Spring, law), true);
+    const std::vector<double> H = gauss_newton(model, x), fd = fd_hessian(model, x);
+    double worst = 0;
+    for (std::size_t k = 0; k < H.size(); ++k) worst = std::max(worst, std::abs(H[k] - fd[k]));
+    EXPECT_LT(worst / max_abs(H), 1e-6);
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/shape_measures.h"
+#include "analysis/stretch_measures.h"
 #include "config/scene.h"
 #include "config/scene_mesh.h"
 #include "mesh/shapes.h"
@@ -113,6 +114,24 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
     EXPECT_NEAR(y / x, 1, 1e-3);
   EXPECT_NEAR(v.m.diameter / a.m.diameter, 1, 2e-3);
   EXPECT_NEAR(v.r.energy / a.r.energy, 1, 3e-3);
+}
+
+TEST(Solvers, AllFourStretchTheSmallDiscocyteAlike) {
+  // The load enters every solver's evaluations: the level-3 discocyte pulled with 30 pN along x.
+  const std::vector<std::string> pulled = {"mesh.level=3", "load.force=\"30 pN\"", "model.diad_smoothing=1e-3",
+                                           "solver.max_evaluations=200000"};
+  const auto s = config::default_scene(pulled);
+  const solver::Method methods[] = {solver::Method::Lbfgs, solver::Method::Nlopt, solver::Method::Ipopt,
+                                    solver::Method::Verlet};
+  std::vector<double> axial;
+  for (solver::Method method : methods) {
+    const Solved r = solve(pulled, method);
+    EXPECT_TRUE(r.r.converged) << solver::method_name(method) << ": " << r.r.stop_reason << " " << r.r.message;
+    axial.push_back(analysis::stretch_diameters(r.r.x, s.model.load_axis).axial);
+  }
+  EXPECT_GT(axial[0], 12.0);  // unloaded: 8.2 µm
+  for (std::size_t k = 1; k < axial.size(); ++k)
+    EXPECT_NEAR(axial[k] / axial[0], 1, 5e-3) << solver::method_name(methods[k]);
 }
 
 TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {

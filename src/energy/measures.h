@@ -8,6 +8,7 @@
 // adjoint for the gradient (AdjointSink), or build one element's local gradient for its
 // Gauss–Newton block (LocalGradientSink). The global measures also serve as the constraints of
 // the constrained formulation.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -87,6 +88,23 @@ struct SpringStretch {
   template <class Sink>
   void chain(const Geometry&, int j, double c, Sink& s) const {
     s.length(j, c / l0[j]);
+  }
+  /// c ∇²δ_j = (c/l0_j) ∇²l_j: the blocks (I − êêᵀ)/l on the diagonal, −(I − êêᵀ)/l between the
+  /// ends. With c = U′ > 0 (tension) it is positive semi-definite: the transverse stiffness a
+  /// stretched spring has and its Gauss–Newton part lacks.
+  template <class BlockSink>
+  void add_curvature(const Geometry& g, int j, double c, BlockSink& out) const {
+    const mesh::Edge& E = g.mesh().edges()[j];
+    const double k = c / (l0[j] * g.length(j));
+    double e[3], diag[9], off[9];
+    const double* x = g.x().data();
+    for (int i = 0; i < 3; ++i) e[i] = (x[3 * E.v2 + i] - x[3 * E.v1 + i]) / g.length(j);
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) diag[3 * r + q] = k * ((r == q) - e[r] * e[q]), off[3 * r + q] = -diag[3 * r + q];
+    const int hi = std::max(E.v1, E.v2), lo = std::min(E.v1, E.v2);
+    out.add(E.v1, E.v1, diag);
+    out.add(E.v2, E.v2, diag);
+    out.add(hi, lo, off);  // symmetric: the (hi, lo) block equals its transpose
   }
 };
 

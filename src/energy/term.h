@@ -63,7 +63,8 @@ class Term {
   virtual double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const = 0;
   virtual LimitUsage limit_usage(const Geometry& g) const = 0;
   /// Adds the lower blocks (a ≥ b) of the term's sparse Gauss–Newton part: element terms
-  /// Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (U″ clamped at 0); global terms only what their measure's own
+  /// Σ_e w_e U″(δ_e) ∇δ_e ∇δ_eᵀ (U″ clamped at 0), springs also w_e U′ ∇²δ_e where U′ > 0 (their
+  /// tension stiffness, positive semi-definite); global terms only what their measure's own
   /// curvature adds element by element (the smoothed DIAD |θ|), their rank-one part being
   /// GlobalTerm::rank_one.
   virtual void gauss_newton(const Geometry& g, BlockSink& out) const = 0;

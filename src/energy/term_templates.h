@@ -63,7 +63,12 @@ class ElementTermOf final : public Term {
 
   void gauss_newton(const Geometry& g, BlockSink& out) const override {
     for (int e = 0; e < measure_.count(); ++e) {
-      const double w = weight(e) * std::max(0.0, energy::evaluate(law_, measure_.delta(g, e)).d2u);
+      const LawValue v = energy::evaluate(law_, measure_.delta(g, e));
+      // A measure that states its own curvature (springs) adds U′∇²δ where that is positive
+      // semi-definite (U′ > 0): under tension it is what holds the surface transversally.
+      if constexpr (requires(const M& m) { m.add_curvature(g, e, 0.0, out); })
+        if (const double c = weight(e) * v.du; c > 0) measure_.add_curvature(g, e, c, out);
+      const double w = weight(e) * std::max(0.0, v.d2u);
       if (w == 0) continue;
       LocalGradient lg;
       LocalGradientSink sink{g, lg};

@@ -78,6 +78,14 @@ class Geometry {
   mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
+/// Hinges at the corner of the exact |θ| (|θ| < 1e-5 rad): where the DIAD term has no gradient
+/// and a smooth minimiser stalls (docs/model.md §6). Needs angles.
+inline int flat_hinges(const Geometry& g) {
+  int n = 0;
+  for (int j = 0; j < g.mesh().num_edges(); ++j) n += std::abs(g.angle(j)) < 1e-5;
+  return n;
+}
+
 /// |θ|_ϵ and its derivative (the optional DIAD smoothing of docs/model.md §6; ϵ = 0 is the exact |θ|).
 inline double smooth_abs(double t, double eps) {
   return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t);

@@ -140,8 +140,6 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
-  int pinned = 0;  // docs/model.md §6: edges stuck on the |θ| kink
-  for (int j = 0; j < model.mesh().num_edges(); ++j) pinned += std::abs(g.angle(j)) < 1e-5;
   nlohmann::json out = {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
                         {"units",
                          "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, force "
@@ -163,7 +161,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                           {"relative_change_global", r.e_global},
                           {"relative_change_local", r.e_local}}},
                         {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
-                        {"pinned_edges", pinned},
+                        {"pinned_edges", geometry::flat_hinges(g)},  // docs/model.md §6: edges stuck on the |θ| kink
                         // The model has no self-avoidance: deep cups and tubes may pass through themselves.
                         {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
                         {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},

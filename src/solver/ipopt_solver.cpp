@@ -60,8 +60,8 @@ class HessianSink final : public energy::BlockSink {
   double f_;
 };
 
-// Variables z = (x, s): the 3·#V coordinates and one lifted variable s_k per global objective term
-// (ΔA, ΔA′), tied to its measure by the constraint Q_k(x) − s_k = 0. The lifted terms' stiffness then
+// Variables z = (x, s): the 3·#V coordinates and one lifted variable s_k per curved global objective
+// term (ΔA, ΔA′), tied to its measure by the constraint Q_k(x) − s_k = 0. The lifted terms' stiffness then
 // sits on the Hessian diagonal instead of in a dense rank-one block, so the Hessian stays sparse and
 // carries the Gauss–Newton curvature of every objective term.
 class MembraneNlp final : public Ipopt::TNLP {
@@ -84,8 +84,10 @@ class MembraneNlp final : public Ipopt::TNLP {
       const energy::GlobalTerm* global = terms[i]->global();
       bool hard = false;
       for (const auto& c : hard_) hard |= c.measure->property() == terms[i]->property();
-      if (!global)
-        element_mask_ |= 1u << i;
+      // A linear global term (a load) has no stiffness to move to the diagonal: lifted, its
+      // variable would have no curvature at all. It stays in the objective, on x.
+      if (!global || terms[i]->law() == energy::LawKind::Linear)
+        direct_mask_ |= 1u << i;
       else if (!hard)
         lifted_.push_back(global), lifted_mask_ |= 1u << i;
     }
@@ -162,7 +164,7 @@ class MembraneNlp final : public Ipopt::TNLP {
     std::fill(values, values + nh, 0.0);
     HessianSink sink(pattern_, values, obj_factor);
     // The lifted terms add their own sparse curvature (DIAD smoothing) through the same blocks.
-    problem_.gauss_newton(std::span<const double>(z, nx_), sink, element_mask_ | lifted_mask_);
+    problem_.gauss_newton(std::span<const double>(z, nx_), sink, direct_mask_ | lifted_mask_);
     for (std::size_t k = 0; k < lifted_.size(); ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
     // The exact curvature of the hard A and V constraints, λ_k ∇²c_k: without it Ipopt's steps
@@ -224,7 +226,7 @@ class MembraneNlp final : public Ipopt::TNLP {
       return;
     x_.assign(z, z + nx_);
     s_.assign(z + nx_, z + nx_ + lifted_.size());
-    f_ = problem_.evaluate(x_, g_, element_mask_).total;
+    f_ = problem_.evaluate(x_, g_, direct_mask_).total;
     for (std::size_t k = 0; k < lifted_.size(); ++k) f_ += lifted_[k]->law_of_measure(s_[k]).u;
     have_f_ = true;
     if (std::isfinite(f_)) last_finite_ = x_;
@@ -238,7 +240,7 @@ class MembraneNlp final : public Ipopt::TNLP {
   HessianPattern pattern_;
   std::vector<Constraint> hard_;
   std::vector<const energy::GlobalTerm*> lifted_;
-  unsigned element_mask_ = 0, lifted_mask_ = 0;
+  unsigned direct_mask_ = 0, lifted_mask_ = 0;  // terms evaluated on x; terms on their lifted variable
   std::vector<double> x_, s_, g_, last_finite_;
   double f_ = 0;
   bool have_f_ = false;

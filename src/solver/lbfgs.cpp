@@ -57,20 +57,25 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   const double max_step = 0.5 * problem.mean_length(x);
   std::deque<Pair> mem;
   auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
-  // Stall: U falls by less than 1e-5 (relative) over 200 iterations while ‖∇U‖∞ stays above
+  // Stall: U falls by less than 1e-5 (relative to the membrane's energy, not a load's) over 200
+  // iterations while ‖∇U‖∞ stays above
   // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (docs/model.md §6), where the
   // gradient stays at ~100 ε/µm. A run that converges, even slowly, has ‖∇U‖∞ below 1 by then.
   constexpr int kStallIterations = 200;
   double window_start = e.total;
+
   if (!hooks.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
     if (iter > 0 && iter % kStallIterations == 0) {
-      if (window_start - e.total < 1e-5 * std::abs(e.total) && inf_norm(g) > 1000 * o.gtol) {
+      if (window_start - e.total < 1e-5 * problem.membrane_energy(e) && inf_norm(g) > 1000 * o.gtol) {
         r.stop_reason = "stalled";
         r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
-                    " iterations with |g|inf above 1000 gtol: a non-smooth trap (see pinned_edges; try "
-                    "solver.preconditioner = \"full\" or model.diad_smoothing)";
+                    " iterations with |g|inf above 1000 gtol: " +
+                    (geometry::flat_hinges(problem.geometry_at(x, geometry::kAngles)) > 0
+                         ? "a non-smooth trap (see pinned_edges; try solver.preconditioner = \"full\" or "
+                           "model.diad_smoothing)"
+                         : "slow progress with no hinge at the |θ| kink (try solver.preconditioner = \"full\")");
         break;
       }
       window_start = e.total;

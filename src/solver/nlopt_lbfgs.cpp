@@ -12,7 +12,7 @@ struct Context {
   const Options& o;
   nlopt::opt* opt;
   Result& r;
-  double scale;  // NLopt sees U/scale
+  double scale, offset;  // NLopt sees (U − offset)/scale
   std::vector<double> x, g, best_x;
   double best_f = INFINITY;
   long calls = 0;
@@ -40,7 +40,7 @@ double objective(unsigned n, const double* xp, double* grad, void* data) {
   } else if (c.mon.must_stop(c.r)) {
     c.opt->force_stop();
   }
-  return std::isfinite(e.total) ? e.total / c.scale : 1e300;
+  return std::isfinite(e.total) ? (e.total - c.offset) / c.scale : 1e300;
 }
 
 }  // namespace
@@ -56,7 +56,10 @@ Result nlopt_lbfgs(Problem& problem, const Options& o, Monitor& mon) {
   std::vector<double> g0;
   problem.evaluate(x0, g0);
   const double scale = std::max(1.0, inf_norm(g0) / (0.1 * problem.mean_length(x0)));
-  Context c{problem, mon, o, &opt, r, scale, {}, {}, {}};
+  // Luksan's tests are relative to |f|; a load's −F S (~1e5 ε, a constant offset as far as the
+  // minimiser goes) would stop it early, so f is counted from that term's value at the start.
+  const double offset = problem.linear_energy(problem.evaluate(x0, g0));
+  Context c{problem, mon, o, &opt, r, scale, offset, {}, {}, {}};
   opt.set_min_objective(objective, &c);
   opt.set_vector_storage(o.memory);
   opt.set_ftol_rel(0);

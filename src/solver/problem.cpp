@@ -69,4 +69,18 @@ energy::Model::RankOnes Problem::gauss_newton(std::span<const double> x, energy:
   return model_.gauss_newton(x, local, mask);
 }
 
+double Problem::linear_energy(const energy::Evaluation& e) const {
+  double sum = 0;
+  for (std::size_t i = 0; i < model_.terms().size(); ++i)
+    if (model_.terms()[i]->law() == energy::LawKind::Linear) sum += e.per_term[i];
+  return sum;
+}
+
+double Problem::membrane_energy(const energy::Evaluation& e) const {
+  double sum = 0;
+  for (std::size_t i = 0; i < model_.terms().size(); ++i)
+    if (model_.terms()[i]->law() != energy::LawKind::Linear) sum += std::abs(e.per_term[i]);
+  return sum;
+}
+
 }  // namespace rbc::solver

@@ -37,6 +37,11 @@ class Problem {
 
   /// The geometry at x with at least the quantities in `needs` (geometry::Needs bits).
   const geometry::Geometry& geometry_at(std::span<const double> x, unsigned needs);
+  /// The part of e from terms linear in x (a load's −F S): defined up to a constant and possibly
+  /// far larger than the rest, so relative tests of progress must leave it out.
+  double linear_energy(const energy::Evaluation& e) const;
+  /// Σ |U_i| over the other terms: the scale "relative" refers to.
+  double membrane_energy(const energy::Evaluation& e) const;
   /// The element or global property closest to a limit at x (largest δ/limit over every term).
   struct WorstLimit {
     double fraction = 0;
