@@ -22,13 +22,13 @@ int check_gradient(const SceneArgs& a, double perturb, double tolerance) {
     const bool pass = c.fd_rel_error < tolerance && c.taylor_ok();
     ok = ok && pass;
     const std::string slope = c.linear ? "linear" : std::to_string(c.taylor_slope).substr(0, 5);
-    std::printf("%-11s %14.6e %14.6e %11.2e %10.2e %13s  %s\n", c.term.c_str(), c.energy, c.directional,
-                c.fd_rel_error, c.fd_step, slope.c_str(), pass ? "ok" : "FAIL");
+    std::printf("%-11s %14.6e %14.6e %11.2e %10.2e %13s  %s\n", c.term.c_str(), c.energy, c.directional, c.fd_rel_error,
+                c.fd_step, slope.c_str(), pass ? "ok" : "FAIL");
   }
   std::printf(
       "%s (FD tolerance %.1e; Taylor slope must be 2 ± 0.25: the remainder falls 4x per halving; a linear term "
       "(a load) has its remainder at round-off)\n",
-              ok ? "all terms pass" : "SOME TERMS FAIL", tolerance);
+      ok ? "all terms pass" : "SOME TERMS FAIL", tolerance);
   return ok ? kOk : kCheckFailed;
 }
 
