@@ -199,6 +199,15 @@ Entry choice(std::string key, std::string doc, Ref ref, const Names& spelled) {
   return e;
 }
 
+// The three numbers of an array node, as written.
+std::array<double, 3> read_three(const std::string& key, const toml::node& n, const Context& c) {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != 3) c.fail(key, &n, "expected an array of three numbers");
+  std::array<double, 3> v;
+  for (int k = 0; k < 3; ++k) v[k] = read_number(key, *a->get(k), c);
+  return v;
+}
+
 template <class Ref>
 Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
   Entry e;
@@ -207,10 +216,9 @@ Entry triple(std::string key, std::string doc, Dim dim, Ref ref) {
   e.dim = dim;
   e.range = "three numbers > 0";
   e.read = [=](Scene& s, const toml::node& n, const Context& c) {
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != 3) c.fail(key, &n, "expected an array of three numbers");
+    const std::array<double, 3> three = read_three(key, n, c);
     for (int k = 0; k < 3; ++k) {
-      double v = read_number(key, *a->get(k), c);
+      double v = three[k];
       if (c.si) v /= dim_info(dim).si_per_sim;
       if (!(v > 0) || !std::isfinite(v)) c.fail(key, &n, "semi-axes must be finite and > 0");
       ref(s)[k] = v;
@@ -228,10 +236,7 @@ Entry direction(std::string key, std::string doc, Ref ref) {
   e.doc = std::move(doc);
   e.range = "three numbers, not all 0 (normalised)";
   e.read = [=](Scene& s, const toml::node& n, const Context& c) {
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != 3) c.fail(key, &n, "expected an array of three numbers");
-    std::array<double, 3> d;
-    for (int k = 0; k < 3; ++k) d[k] = read_number(key, *a->get(k), c);
+    const std::array<double, 3> d = read_three(key, n, c);
     const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (!(norm > 0) || !std::isfinite(norm)) c.fail(key, &n, "a direction needs a finite, non-zero vector");
     for (int k = 0; k < 3; ++k) ref(s)[k] = d[k] / norm;

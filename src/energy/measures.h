@@ -96,9 +96,9 @@ struct SpringStretch {
   void add_curvature(const Geometry& g, int j, double c, BlockSink& out) const {
     const mesh::Edge& E = g.mesh().edges()[j];
     const double k = c / (l0[j] * g.length(j));
-    double e[3], diag[9], off[9];
-    const double* x = g.x().data();
-    for (int i = 0; i < 3; ++i) e[i] = (x[3 * E.v2 + i] - x[3 * E.v1 + i]) / g.length(j);
+    double grad[6], diag[9], off[9];
+    g.length_gradient(j, grad);
+    const double* e = grad + 3;  // ∂l/∂x_v2 = ê
     for (int r = 0; r < 3; ++r)
       for (int q = 0; q < 3; ++q) diag[3 * r + q] = k * ((r == q) - e[r] * e[q]), off[3 * r + q] = -diag[3 * r + q];
     const int hi = std::max(E.v1, E.v2), lo = std::min(E.v1, E.v2);

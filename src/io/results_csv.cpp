@@ -69,12 +69,12 @@ void write_results(const std::string& path, const config::Study& study, const st
   out << "# rbcshape " << kVersion << " (" << kGitDescribe << ") sweep of " << study.source << "\n";
   out << "# units: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, time s;"
          " each case's resolved config is cases/<case>/config.toml\n";
+  std::vector<nlohmann::json> summaries;
+  for (const config::StudyCase& c : study.cases)
+    summaries.push_back(read_summary((fs::path(cases_dir) / c.name).string()));
   // The load's columns only when some case has a load (they would be NA in every other study).
   bool loaded = false;
-  for (const config::StudyCase& c : study.cases) {
-    const nlohmann::json s = read_summary((fs::path(cases_dir) / c.name).string());
-    loaded = loaded || (s.is_object() && s.contains("load"));
-  }
+  for (const nlohmann::json& s : summaries) loaded = loaded || (s.is_object() && s.contains("load"));
   std::vector<std::string> terms;
   for (const energy::PropertyInfo& t : energy::properties())
     if (!t.external || loaded) terms.emplace_back(t.key);
@@ -94,7 +94,7 @@ void write_results(const std::string& path, const config::Study& study, const st
     const config::StudyCase& c = study.cases[i];
     const CaseOutcome& o = outcomes[i];
     const fs::path dir = fs::path(cases_dir) / c.name;
-    const nlohmann::json s = read_summary(dir.string());
+    const nlohmann::json& s = summaries[i];
     auto at = [&](const std::string& a, const std::string& b = "") -> nlohmann::json {
       if (!s.is_object() || !s.contains(a)) return nullptr;
       if (b.empty()) return s[a];

@@ -8,6 +8,7 @@
 #include "analysis/shape_measures.h"
 #include "analysis/stretch_measures.h"
 #include "energy/load_patches.h"
+#include "energy/measures.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
@@ -113,12 +114,6 @@ nlohmann::json load_json(const energy::Model& model, const geometry::Geometry& g
       for (int v : model.mesh().faces()[t]) a += in[v] ? g.area(t) / 3 : 0;
     return a;
   };
-  auto centroid = [&](const std::vector<int>& patch) {
-    double c = 0;
-    for (int v : patch)
-      for (int k = 0; k < 3; ++k) c += g.x()[3 * v + k] * p.load_axis[k];
-    return c / patch.size();
-  };
   const analysis::StretchDiameters d = analysis::stretch_diameters(g.x(), p.load_axis);
   const double per_pN = 1e-12 / units::dim_info(units::Dim::Force).si_per_sim;
   return {{"force", p.load_force},
@@ -126,7 +121,7 @@ nlohmann::json load_json(const energy::Model& model, const geometry::Geometry& g
           {"axis", p.load_axis},
           {"patch_vertices", {patches.plus.size(), patches.minus.size()}},
           {"patch_area", {area_of(patches.plus), area_of(patches.minus)}},
-          {"patch_separation", centroid(patches.plus) - centroid(patches.minus)},
+          {"patch_separation", energy::PatchSeparation{patches.plus, patches.minus, p.load_axis}.value(g)},
           {"axial_diameter", d.axial},
           {"transverse_diameter", d.transverse}};
 }

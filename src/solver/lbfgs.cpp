@@ -58,12 +58,11 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   std::deque<Pair> mem;
   auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
   // Stall: U falls by less than 1e-5 (relative to the membrane's energy, not a load's) over 200
-  // iterations while ‖∇U‖∞ stays above
-  // 1000·gtol: the signature of the non-smooth |θ| trap of the DIAD term (docs/model.md §6), where the
-  // gradient stays at ~100 ε/µm. A run that converges, even slowly, has ‖∇U‖∞ below 1 by then.
+  // iterations while ‖∇U‖∞ stays above 1000·gtol: the signature of the non-smooth |θ| trap of the
+  // DIAD term (docs/model.md §6), where the gradient stays at ~100 ε/µm. A run that converges, even
+  // slowly, has ‖∇U‖∞ below 1 by then.
   constexpr int kStallIterations = 200;
   double window_start = e.total;
-
   if (!hooks.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;

@@ -54,11 +54,11 @@ Result nlopt_lbfgs(Problem& problem, const Options& o, Monitor& mon) {
   // (the minimiser is unchanged; later steps are scale-invariant) makes the first step move no
   // vertex by more than a tenth of a mean edge.
   std::vector<double> g0;
-  problem.evaluate(x0, g0);
+  const energy::Evaluation e0 = problem.evaluate(x0, g0);
   const double scale = std::max(1.0, inf_norm(g0) / (0.1 * problem.mean_length(x0)));
   // Luksan's tests are relative to |f|; a load's −F S (~1e5 ε, a constant offset as far as the
   // minimiser goes) would stop it early, so f is counted from that term's value at the start.
-  const double offset = problem.linear_energy(problem.evaluate(x0, g0));
+  const double offset = problem.linear_energy(e0);
   Context c{problem, mon, o, &opt, r, scale, offset, {}, {}, {}};
   opt.set_min_objective(objective, &c);
   opt.set_vector_storage(o.memory);
