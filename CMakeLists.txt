@@ -14,6 +14,11 @@ option(RBC_BUILD_TESTS "Build the test suite" ON)
 option(RBC_OPENMP "Parallel energy evaluation on meshes of >= 10k vertices (util/parallel.h)" ON)
 option(RBC_BUILD_BENCH "Build the microbenchmarks (tools/bench)" ON)
 option(RBC_FUZZ "Build the libFuzzer harnesses (clang; tools/fuzz sets this up)" OFF)
+option(RBC_MPI "rbcshape sweep --mpi (when MPI is found)" ON)
+option(RBC_PYTHON "The Python module (import rbcshape; when pybind11 is found)" ON)
+
+# The static parts also go into the shared library and the Python module.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
@@ -35,6 +40,7 @@ endif()
 configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.h @ONLY)
 
 add_subdirectory(src)
+include(cmake/install.cmake)
 if(RBC_BUILD_BENCH)
   add_subdirectory(tools/bench)
 endif()

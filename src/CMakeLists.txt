@@ -5,6 +5,7 @@ add_library(rbc_core STATIC
   mesh/mesh_io.cpp
   util/atomic_file.cpp
   util/units.cpp
+  util/share_dir.cpp
   geometry/geometry.cpp
   geometry/totals.cpp
   geometry/hessians.cpp
@@ -20,7 +21,7 @@ add_library(rbc_core STATIC
   energy/gradient_check.cpp
 )
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings)
+target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
 if(RBC_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   target_link_libraries(rbc_core PUBLIC OpenMP::OpenMP_CXX)
@@ -36,12 +37,69 @@ target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
 add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp
-            app/run.cpp app/sweep.cpp io/run_folder.cpp io/checkpoint_file.cpp io/results_csv.cpp
-            app/classify.cpp)
+            app/run.cpp app/prepared_scene.cpp io/run_folder.cpp io/checkpoint_file.cpp app/classify.cpp)
 target_compile_definitions(rbc_app PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver PRIVATE nlohmann_json::nlohmann_json rbc_warnings)
+target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver nlohmann_json::nlohmann_json PRIVATE rbc_warnings)
+
+# Sweeps: local, split across job-array tasks, or under MPI. MPI itself lives in a module loaded
+# at run time (app/mpi_glue.cpp says why it cannot be linked into the executable).
+add_library(rbc_sweep STATIC app/sweep.cpp app/sweep_plan.cpp app/sweep_mpi.cpp app/mpi_link.cpp io/results_csv.cpp)
+target_link_libraries(rbc_sweep PUBLIC rbc_app PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
+if(RBC_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_library(rbcshape_mpi MODULE app/mpi_glue.cpp)
+    set_target_properties(rbcshape_mpi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/rbcshape)
+    target_link_libraries(rbcshape_mpi PRIVATE MPI::MPI_CXX)
+    set(RBC_HAVE_MPI ON PARENT_SCOPE)  # for the tests and the install rules
+    set(RBC_MPIEXEC ${MPIEXEC_EXECUTABLE} PARENT_SCOPE)
+  endif()
+endif()
+
 add_executable(rbcshape cli/main.cpp)
-target_link_libraries(rbcshape PRIVATE rbc_app CLI11::CLI11 rbc_warnings)
+target_link_libraries(rbcshape PRIVATE rbc_sweep CLI11::CLI11 rbc_warnings)
+if(TARGET rbcshape_mpi)
+  add_dependencies(rbcshape rbcshape_mpi)
+endif()
+
+# The library for other C++ projects (find_package(rbcshape)): every static part in one shared
+# object, so a consumer needs none of CGAL, NLopt, Ipopt or TOML, only Eigen and nlohmann_json.
+add_library(rbcshape_library SHARED library_version.cpp)
+set_target_properties(rbcshape_library PROPERTIES OUTPUT_NAME rbcshape EXPORT_NAME rbcshape VERSION ${PROJECT_VERSION}
+                                                  SOVERSION ${PROJECT_VERSION_MAJOR})
+# Whole archives, so that every public function is in the library and not only what one source
+# references; the normal link of rbc_app after them brings the third-party libraries.
+set(RBC_PARTS rbc_app rbc_config rbc_solver rbc_cgal rbc_core)
+list(TRANSFORM RBC_PARTS REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE RBC_PART_FILES)
+list(JOIN RBC_PART_FILES " " RBC_PART_FILES)
+target_link_options(rbcshape_library PRIVATE "SHELL:-Wl,--whole-archive ${RBC_PART_FILES} -Wl,--no-whole-archive")
+target_link_libraries(rbcshape_library PRIVATE rbc_app PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(rbcshape_library INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include/rbcshape>)
+add_library(rbcshape::rbcshape ALIAS rbcshape_library)
+
+# The plotting scripts, where share_file() looks for them (util/share_dir.h): beside the binary's
+# folder in the build tree as in an installed prefix.
+foreach(f plot_shape.py shapes_lib.py)
+  configure_file(${CMAKE_SOURCE_DIR}/tools/figures/${f} ${CMAKE_BINARY_DIR}/share/rbcshape/${f} COPYONLY)
+endforeach()
+
+if(RBC_PYTHON)
+  # Debian's interpreter (numpy, matplotlib), not whichever python3 comes first on PATH.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG)
+  if(pybind11_FOUND AND Python3_FOUND)
+    pybind11_add_module(rbcshape_python NO_EXTRAS python/module.cpp python/conversions.cpp)
+    set_target_properties(rbcshape_python PROPERTIES OUTPUT_NAME rbcshape LIBRARY_OUTPUT_DIRECTORY
+                                                                           ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(rbcshape_python PRIVATE rbc_app rbc_warnings)
+    set(RBC_HAVE_PYTHON ON PARENT_SCOPE)
+    set(RBC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
+  endif()
+endif()
 
 # Solvers: one problem (a Model on flat coordinates), several methods.
 find_package(NLopt 2.7 REQUIRED CONFIG)
@@ -50,3 +108,10 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_
 add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/verlet.cpp
             solver/nlopt_lbfgs.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)
+
+if(NOT RBC_HAVE_MPI)
+  message(STATUS "rbcshape: no MPI (libopenmpi-dev): `sweep --mpi` will say so")
+endif()
+if(NOT RBC_HAVE_PYTHON)
+  message(STATUS "rbcshape: no pybind11/Python headers (pybind11-dev, python3-dev): no Python module")
+endif()

@@ -19,8 +19,9 @@ add_executable(rbc_tests
   test_shape_class.cpp
   test_gauss_newton.cpp
   test_load.cpp
+  test_sweep_plan.cpp
 )
-target_link_libraries(rbc_tests PRIVATE rbc_config rbc_solver GTest::gtest rbc_warnings)
+target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
 if(RBC_TRAP_FP)
   target_compile_definitions(rbc_tests PRIVATE RBC_TRAP_FP)
@@ -80,6 +81,16 @@ set_tests_properties(cli.extremes.short PROPERTIES LABELS "extremes")
 
 # Sweeps: resumable after a kill, one complete row per case; a bad case is refused before any runs.
 rbc_cli_test(sweep_resumed "sweep resumed: 4 complete rows" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.sh|${RBC}|${C}/discocyte.toml")
+rbc_cli_test(sweep_split "split sweeps: shards and array tasks equal the serial sweep; the killed task resumed" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_split.sh|${RBC}|${C}/discocyte.toml")
+rbc_cli_refuses(sweep_index_past_end "--index 12: the study has 4 cases, so with --per-task 1 the last index is 3" "${RBC}|sweep|${D}/study_four.toml|--index|12")
+rbc_cli_refuses(sweep_bad_shard "--shard 3/3: K must lie in 0 … N−1" "${RBC}|sweep|${D}/study_four.toml|--shard|3/3")
+if(RBC_HAVE_MPI)
+  rbc_cli_test(sweep_mpi "6 cases agree" "${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_mpi.sh|${RBC}|${C}/discocyte.toml|${RBC_MPIEXEC}")
+endif()
+if(RBC_HAVE_PYTHON)
+  rbc_cli_test(python_module "python module: all checks pass" "/usr/bin/python3|${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py|${RBC}|${CMAKE_SOURCE_DIR}")
+  set_tests_properties(cli.python_module PROPERTIES ENVIRONMENT "PYTHONPATH=${RBC_PYTHON_DIR}")
+endif()
 rbc_cli_refuses(sweep_bad_case "bad_study.toml:7: case '000_kss=600.0_dA0=0.1': .*key 'moduli.kss': unknown key" "${RBC}|sweep|${D}/bad_study.toml")
 rbc_cli_refuses(sweep_start_order "bad_study_order.toml:3: key 'start_from': case 'E1' starts from 'D', which is not a case listed before it" "${RBC}|sweep|${D}/bad_study_order.toml")
 rbc_cli_refuses(sweep_too_many_cases "bad_study_huge.toml:2: key 'grid': 10100 combinations \\(at most 10000 cases" "${RBC}|sweep|${D}/bad_study_huge.toml")

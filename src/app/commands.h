@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/sweep_plan.h"
 #include "mesh/shapes.h"
 
 namespace rbc::app {
@@ -39,9 +40,13 @@ struct CompareArgs {
 int compare(const CompareArgs& a);
 
 struct SweepArgs {
-  std::string study;  // STUDY.toml
-  std::string out;    // --out DIR (default: the study's out, else out/<name>)
-  int jobs = 0;       // -j N (0: the study's jobs)
+  std::string study;     // STUDY.toml
+  std::string out;       // --out DIR (default: the study's out, else out/<name>)
+  int jobs = 0;          // -j N (0: the study's jobs)
+  Selection selection;   // --index/--per-task or --shard; default: every case
+  bool list = false;     // --list: print the cases and their chains, run nothing
+  bool collect = false;  // --collect: rebuild results.csv from the case folders, run nothing
+  bool mpi = false;      // --mpi: rank 0 hands out chains to the other ranks
   bool quiet = false;
 };
 int sweep(const SweepArgs& a);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 
+#include "app/prepared_scene.h"
 #include "app/scene_input.h"
 #include "io/checkpoint_file.h"
 #include "io/run_folder.h"
@@ -56,11 +57,9 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-// A scene, its meshes and its model, kept together (the model refers to the mesh).
+// A prepared scene and what solving it gave.
 struct Execution {
-  config::Scene scene;
-  std::unique_ptr<config::SceneMeshes> meshes;
-  std::unique_ptr<energy::Model> model;
+  PreparedScene p;
   solver::Result result;
   std::string earlier_history;  // --resume: the rows the interrupted run had written
 };
@@ -103,12 +102,12 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
             " would change the run; only solver.max_evaluations, solver.t_max and solver.checkpoint_every may");
     scene_args.scene = a.resume + "/config.toml";
   }
-  ex.scene = load(scene_args);
-  if (!method.empty()) ex.scene.solver.method = parse_method(method);
-  const solver::Options& o = ex.scene.solver;
+  config::Scene scene = load(scene_args);
+  if (!method.empty()) scene.solver.method = parse_method(method);
+  ex.p = prepare_scene(std::move(scene), a.scene.mesh);
+  const solver::Options& o = ex.p.scene.solver;
   solver::Hooks hooks;
-  ex.meshes = std::make_unique<config::SceneMeshes>(build_meshes(ex.scene, a.scene.mesh));
-  const int vertices = ex.meshes->reference.mesh.num_vertices();
+  const int vertices = ex.p.meshes->reference.mesh.num_vertices();
   solver::Checkpoint resumed;
   if (!a.resume.empty()) {
     resumed = io::read_checkpoint(a.resume + "/checkpoint.bin", vertices);
@@ -122,22 +121,10 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   hooks.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
     io::write_checkpoint(path, c, vertices);
   };
-  const auto& ref = ex.meshes->reference;
-  // A start outside a barrier limit is refused: the pure laws must be finite there.
-  {
-    energy::Model pure(ref.mesh, ref.x, ex.scene.model, false);
-    const energy::Evaluation e = pure.evaluate(ex.meshes->start);
-    if (!e.feasible)
-      throw InputError(ex.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term + "'" +
-                       (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
-                       ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
-                       ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
-  }
-  ex.model = std::make_unique<energy::Model>(ref.mesh, ref.x, ex.scene.model, /*continued=*/true);
   install_interrupt_handlers();
   ProgressLine progress(a.quiet, a.verbose);
   hooks.progress = std::ref(progress);
-  ex.result = solver::solve(*ex.model, ex.meshes->start, o, hooks);
+  ex.result = solver::solve(*ex.p.model, ex.p.meshes->start, o, hooks);
   return ex;
 }
 
@@ -161,7 +148,7 @@ int run(const RunArgs& a) {
   std::string dir = a.resume;
   if (dir.empty()) dir = io::run_folder(load(a.scene), a.out);
   Execution ex = execute(a, a.solver, dir);
-  const nlohmann::json summary = io::write_run(dir, ex.scene, *ex.model, ex.result, a.plot, ex.earlier_history);
+  const nlohmann::json summary = io::write_run(dir, ex.p.scene, *ex.p.model, ex.result, a.plot, ex.earlier_history);
   if (!a.quiet) print_outcome(ex.result, dir, summary);
   return run_exit_code(ex.result);
 }
@@ -194,7 +181,7 @@ int compare(const CompareArgs& a) {
   for (const std::string& method : {a.first, a.second}) {
     runs.push_back(execute(a.run, method, base + "/" + method));
     summaries.push_back(
-        io::write_run(base + "/" + method, runs.back().scene, *runs.back().model, runs.back().result, a.run.plot));
+        io::write_run(base + "/" + method, runs.back().p.scene, *runs.back().p.model, runs.back().result, a.run.plot));
     if (interrupt_requested()) return kInterrupted;
   }
   const auto [rms, worst] = aligned_distance(runs[0].result.x, runs[1].result.x);

@@ -1,6 +1,7 @@
-// `rbcshape sweep`: a study's cases as separate `rbcshape run` processes on the local cores, so
-// a crash or a runaway case stays contained; finished cases are skipped on a rerun, interrupted
-// ones resume from their checkpoint, and results.csv is rewritten after every case.
+// `rbcshape sweep`: a study's cases as separate `rbcshape run` processes, so a crash or a runaway
+// case stays contained; finished cases are skipped on a rerun, interrupted ones resume from their
+// checkpoint. The whole study runs here on the local cores, or a part of it (--index, --shard) on
+// each of many machines, which --collect then gathers into one results.csv.
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -8,6 +9,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,9 +17,8 @@
 #include <sstream>
 #include <thread>
 
-#include "app/commands.h"
-#include "config/study.h"
-#include "io/results_csv.h"
+#include "app/sweep_plan.h"
+#include "app/sweep_runner.h"
 #include "io/run_folder.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -59,6 +60,14 @@ std::string last_line(const fs::path& file) {
   return last;
 }
 
+// The exit code a sweep recorded for a case's last process (−1: none recorded).
+int recorded_exit(const fs::path& dir) {
+  std::ifstream in(dir / "exit_status");
+  int code = -1;
+  in >> code;
+  return in ? code : -1;
+}
+
 std::string self_executable() {
   char buf[4096];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -66,8 +75,18 @@ std::string self_executable() {
   return std::string(buf, static_cast<std::size_t>(n));
 }
 
+// OpenMP threads of each case: one unless the study says otherwise; an explicit OMP_NUM_THREADS
+// is inherited, and under Slurm the task's CPUs are used. Several single-threaded processes on
+// a busy machine are never slower than one oversubscribed multi-threaded one (README, speed).
+std::string case_threads(const config::Study& st) {
+  if (std::getenv("OMP_NUM_THREADS")) return "";
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) return slurm;
+  return std::to_string(st.threads);
+}
+
 // Starts one case; its stdout and stderr go to <dir>/log.txt.
-pid_t launch(const std::string& exe, const std::vector<std::string>& args, const fs::path& dir, bool single_thread) {
+pid_t launch(const std::string& exe, const std::vector<std::string>& args, const fs::path& dir,
+             const std::string& threads) {
   fs::create_directories(dir);
   const std::string log = (dir / "log.txt").string();
   const pid_t pid = ::fork();
@@ -79,7 +98,7 @@ pid_t launch(const std::string& exe, const std::vector<std::string>& args, const
   if (std::FILE* f = std::fopen(log.c_str(), "a")) {
     ::dup2(::fileno(f), 1), ::dup2(::fileno(f), 2);
   }
-  if (single_thread) ::setenv("OMP_NUM_THREADS", "1", 1);
+  if (!threads.empty()) ::setenv("OMP_NUM_THREADS", threads.c_str(), 1);
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
@@ -95,56 +114,96 @@ std::string toml_string(const std::string& s) {
   return q + "\"";
 }
 
+// `--list`: one line per case (index, name, start case or "-", chain), for job-array sizing.
+int list_cases(const config::Study& st) {
+  const auto chains = continuation_chains(st);
+  std::vector<std::size_t> chain_of(st.cases.size());
+  for (std::size_t c = 0; c < chains.size(); ++c)
+    for (std::size_t i : chains[c]) chain_of[i] = c;
+  std::fprintf(stderr, "# %zu cases in %zu continuation chains: index case start_from chain\n", st.cases.size(),
+               chains.size());
+  for (std::size_t i = 0; i < st.cases.size(); ++i)
+    std::printf("%zu %s %s %zu\n", i, st.cases[i].name.c_str(),
+                st.cases[i].start_from.empty() ? "-" : st.cases[i].start_from.c_str(), chain_of[i]);
+  return kOk;
+}
+
 }  // namespace
 
-int sweep(const SweepArgs& a) {
-  const config::Study st = config::load_study(a.study);
-  const fs::path dir = io::output_folder(st.name, st.output_dir, a.out);
-  const fs::path cases = dir / "cases";
-  fs::create_directories(cases);
-  {
-    std::ifstream in(a.study);
-    std::stringstream text;
-    text << in.rdbuf();
-    write_file_atomic((dir / "study.toml").string(), text.str());
-  }
-  const std::string exe = self_executable();
-  const int jobs = a.jobs > 0 ? a.jobs : st.jobs;
-  const std::size_t n = st.cases.size();
-  std::vector<io::CaseOutcome> out(n);
-  std::map<std::string, std::size_t> index;
-  for (std::size_t i = 0; i < n; ++i) index[st.cases[i].name] = i;
+SweepRunner::SweepRunner(const SweepArgs& a, bool owner)
+    : study_(config::load_study(a.study)), exe_(self_executable()), quiet_(a.quiet) {
+  dir_ = io::output_folder(study_.name, study_.output_dir, a.out);
+  cases_ = (fs::path(dir_) / "cases").string();
+  jobs_ = a.jobs > 0 ? a.jobs : study_.jobs;
+  if (!owner) return;
+  fs::create_directories(cases_);
+  std::ifstream in(a.study);
+  std::stringstream text;
+  text << in.rdbuf();
+  write_file_atomic((fs::path(dir_) / "study.toml").string(), text.str());
+}
 
-  std::size_t skipped = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const fs::path cdir = cases / st.cases[i].name;
+std::string SweepRunner::results_path() const {
+  return (fs::path(dir_) / "results.csv").string();
+}
+
+void SweepRunner::write_results(const std::vector<io::CaseOutcome>& out) const {
+  io::write_results(results_path(), study_, cases_, out);
+}
+
+std::vector<io::CaseOutcome> SweepRunner::scan(bool for_running) const {
+  std::vector<io::CaseOutcome> out(study_.cases.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const fs::path cdir = fs::path(cases_) / study_.cases[i].name;
     const nlohmann::json s = io::read_summary(cdir.string());
-    if (finished(s) && !budget_raised(s, st.cases[i], cdir))
-      out[i].state = "done", out[i].note = "from an earlier sweep", ++skipped;
+    io::CaseOutcome& o = out[i];
+    o.exit_code = recorded_exit(cdir);
+    if (finished(s) && !(for_running && budget_raised(s, study_.cases[i], cdir))) {
+      o.state = "done", o.note = for_running ? "from an earlier sweep" : "";
+    } else if (for_running) {
+      o.state = "pending";
+    } else if (resumable(cdir) || (s.is_object() && !finished(s))) {
+      o.state = "interrupted", o.note = "resumes from its checkpoint when the sweep is run again";
+    } else if (o.exit_code > 0) {
+      o.state = "failed", o.note = last_line(cdir / "log.txt");
+    } else {
+      o.state = "missing";
+      o.note = fs::exists(cdir) ? "started but not finished (still running, or killed before its first checkpoint)"
+                                : "not run yet";
+    }
   }
-  const std::string results = (dir / "results.csv").string();
-  io::write_results(results, st, cases.string(), out);
-  if (!a.quiet)
-    std::fprintf(stderr, "sweep %s: %zu cases, %zu already finished, %d at a time; results in %s\n", st.name.c_str(), n,
-                 skipped, jobs, results.c_str());
+  return out;
+}
+
+void SweepRunner::run(std::vector<io::CaseOutcome>& out, const std::vector<bool>& selected, bool write_results_csv,
+                      const std::string& tag) {
+  const std::vector<config::StudyCase>& cs = study_.cases;
+  const std::size_t n = cs.size();
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < n; ++i) index[cs[i].name] = i;
+  const std::string threads = case_threads(study_);
+  const fs::path cases = cases_;
 
   install_interrupt_handlers();
   std::map<pid_t, std::size_t> running;
   const auto t0 = std::chrono::steady_clock::now();
-  std::size_t completed = skipped;
-  bool interrupted = false;
+  std::size_t completed = 0, total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    total += selected[i];
+    completed += selected[i] && out[i].state != "pending";
+  }
   for (;;) {
-    if (interrupt_requested() && !interrupted) {
-      interrupted = true;  // each child checkpoints, writes its summary and exits 4
+    if (interrupt_requested() && !interrupted_) {
+      interrupted_ = true;  // each child checkpoints, writes its summary and exits 4
       for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);
     }
     // Start what may start: a continuation waits for its start case, and fails with it.
-    for (std::size_t i = 0; !interrupted && i < n && static_cast<int>(running.size()) < jobs; ++i) {
-      if (out[i].state != "pending") continue;
-      const config::StudyCase& c = st.cases[i];
+    for (std::size_t i = 0; !interrupted_ && i < n && static_cast<int>(running.size()) < jobs_; ++i) {
+      if (!selected[i] || out[i].state != "pending") continue;
+      const config::StudyCase& c = cs[i];
       const fs::path cdir = cases / c.name;
       std::vector<std::string> args{"run", "--quiet"};
-      if (!st.plot) args.push_back("--no-plot");
+      if (!study_.plot) args.push_back("--no-plot");
       if (resumable(cdir)) {
         args.insert(args.end(), {"--resume", cdir.string()});
         out[i].note = "resumed";
@@ -154,11 +213,15 @@ int sweep(const SweepArgs& a) {
       } else {
         std::string start;
         if (!c.start_from.empty()) {
-          const io::CaseOutcome& dep = out[index.at(c.start_from)];
-          if (dep.state == "pending" || dep.state == "running") continue;
+          const std::size_t d = index.at(c.start_from);
+          const io::CaseOutcome& dep = out[d];
+          if (selected[d] && (dep.state == "pending" || dep.state == "running")) continue;
           start = (cases / c.start_from / "final.ply").string();
           if (dep.state != "done" || !fs::exists(start)) {
-            out[i].state = "skipped", out[i].note = "its start case '" + c.start_from + "' has no final mesh";
+            out[i].state = "skipped";
+            out[i].note = selected[d] ? "its start case '" + c.start_from + "' has no final mesh"
+                                      : "its start case '" + c.start_from +
+                                            "' has not finished (it is another task's: --shard keeps chains together)";
             ++completed;
             continue;
           }
@@ -170,7 +233,8 @@ int sweep(const SweepArgs& a) {
         if (!start.empty())
           args.insert(args.end(), {"--set", "start.shape=\"file\"", "--set", "start.file=" + toml_string(start)});
       }
-      running[launch(exe, args, cdir, jobs > 1)] = i;
+      fs::remove(cdir / "exit_status");
+      running[launch(exe_, args, cdir, threads)] = i;
       out[i].state = "running";
     }
     if (running.empty()) break;
@@ -185,9 +249,10 @@ int sweep(const SweepArgs& a) {
     if (it == running.end()) continue;
     const std::size_t i = it->second;
     running.erase(it);
-    const fs::path cdir = cases / st.cases[i].name;
+    const fs::path cdir = cases / cs[i].name;
     io::CaseOutcome& o = out[i];
     o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    write_file_atomic((cdir / "exit_status").string(), std::to_string(o.exit_code) + "\n");
     const nlohmann::json s = io::read_summary(cdir.string());
     if (finished(s)) {
       o.state = "done";
@@ -199,10 +264,10 @@ int sweep(const SweepArgs& a) {
           WIFSIGNALED(status) ? "crashed with signal " + std::to_string(WTERMSIG(status)) : last_line(cdir / "log.txt");
     }
     ++completed;
-    io::write_results(results, st, cases.string(), out);
-    if (!a.quiet) {
+    if (write_results_csv) write_results(out);
+    if (!quiet_) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "[%zu/%zu] %s: %s", completed, n, st.cases[i].name.c_str(),
+      std::fprintf(stderr, "%s[%zu/%zu] %s: %s", tag.c_str(), completed, total, cs[i].name.c_str(),
                    s.is_object() ? (s.value("converged", false) ? "converged" : s.value("stop_reason", "?").c_str())
                                  : o.state.c_str());
       if (s.is_object())
@@ -212,22 +277,69 @@ int sweep(const SweepArgs& a) {
     }
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (out[i].state == "pending") out[i].state = interrupted ? "interrupted" : "skipped";
-  io::write_results(results, st, cases.string(), out);
+    if (selected[i] && out[i].state == "pending") out[i].state = interrupted_ ? "interrupted" : "skipped";
+}
 
-  int not_converged = 0, failed = 0, left = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const nlohmann::json s = io::read_summary((cases / st.cases[i].name).string());
-    if (out[i].state == "done" && !s.value("converged", false)) ++not_converged;
-    if (out[i].state == "failed" || out[i].state == "skipped") ++failed;
-    if (out[i].state == "interrupted") ++left;
+int SweepRunner::tally(const std::vector<io::CaseOutcome>& out, const std::vector<bool>& selected,
+                       const std::string& what) const {
+  int total = 0, converged = 0, not_converged = 0, failed = 0, left = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!selected[i]) continue;
+    ++total;
+    const std::string& st = out[i].state;
+    if (st == "done") {
+      const bool ok = io::read_summary((fs::path(cases_) / study_.cases[i].name).string()).value("converged", false);
+      ++(ok ? converged : not_converged);
+    } else if (st == "interrupted" || st == "missing") {
+      ++left;
+    } else {
+      ++failed;
+    }
   }
-  if (!a.quiet)
+  if (!quiet_)
     std::fprintf(stderr,
-                 "sweep %s: %zu cases: %zu converged, %d not converged, %d failed or skipped, %d interrupted\n%s\n",
-                 st.name.c_str(), n, n - not_converged - failed - left, not_converged, failed, left, results.c_str());
-  if (interrupted || left) return kInterrupted;
+                 "sweep %s%s: %d cases: %d converged, %d not converged, %d failed or skipped, %d interrupted or "
+                 "missing\n",
+                 study_.name.c_str(), what.c_str(), total, converged, not_converged, failed, left);
+  if (interrupted_ || left) return kInterrupted;
   return not_converged || failed ? kNotConverged : kOk;
+}
+
+int sweep(const SweepArgs& a) {
+  if (a.list) return list_cases(config::load_study(a.study));
+  if (a.mpi) return sweep_mpi(a);
+  SweepRunner runner(a);
+  const config::Study& st = runner.study();
+  if (a.collect) {
+    const std::vector<io::CaseOutcome> out = runner.scan(false);
+    runner.write_results(out);
+    for (std::size_t i = 0; i < out.size() && !a.quiet; ++i)
+      if (out[i].state != "done")
+        std::fprintf(stderr, "%s: %s%s%s\n", st.cases[i].name.c_str(), out[i].state.c_str(),
+                     out[i].note.empty() ? "" : ": ", out[i].note.c_str());
+    const int code = runner.tally(out, std::vector<bool>(out.size(), true), " (collected)");
+    if (!a.quiet) std::fprintf(stderr, "%s\n", runner.results_path().c_str());
+    return code;
+  }
+  const bool whole = a.selection.kind == Selection::All;
+  const std::vector<bool> selected = selected_cases(st, a.selection);
+  std::vector<io::CaseOutcome> out = runner.scan(true);
+  std::size_t chosen = 0, skipped = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    chosen += selected[i];
+    skipped += selected[i] && out[i].state == "done";
+  }
+  if (whole) runner.write_results(out);
+  if (!a.quiet)
+    std::fprintf(stderr, "sweep %s: %zu of %zu cases, %zu already finished, %d at a time; %s\n", st.name.c_str(),
+                 chosen, out.size(), skipped, a.jobs > 0 ? a.jobs : st.jobs,
+                 whole ? ("results in " + runner.results_path()).c_str()
+                       : "results.csv is written by `rbcshape sweep STUDY --collect`");
+  runner.run(out, selected, whole);
+  if (whole) runner.write_results(out);
+  const int code = runner.tally(out, selected, whole ? "" : " (this task)");
+  if (whole && !a.quiet) std::fprintf(stderr, "%s\n", runner.results_path().c_str());
+  return code;
 }
 
 }  // namespace rbc::app

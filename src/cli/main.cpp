@@ -84,6 +84,25 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   c_sweep->add_option("--out", sa.out, "sweep folder (default: the study's out, else out/<name>)");
   c_sweep->add_flag("--quiet", sa.quiet, "no progress lines");
+  c_sweep->add_flag("--list", sa.list, "print every case (index, name, start case, chain) and run nothing");
+  long sweep_index = -1;
+  std::string sweep_shard;
+  auto* o_index = c_sweep->add_option(
+      "--index", sweep_index, "run only case(s) I·M … I·M+M−1 (a job-array task: --index $SLURM_ARRAY_TASK_ID)");
+  c_sweep->add_option("--per-task", sa.selection.per_task, "cases per --index task (M)")
+      ->check(CLI::PositiveNumber)
+      ->needs(o_index)
+      ->capture_default_str();
+  auto* o_shard = c_sweep->add_option("--shard", sweep_shard,
+                                      "run only the continuation chains of shard K of N (K/N, K = 0 … N−1)");
+  o_shard->excludes(o_index);
+  auto* o_collect = c_sweep->add_flag("--collect", sa.collect,
+                                      "rebuild results.csv from the case folders; exit 4 while any case is missing");
+  o_collect->excludes(o_index)->excludes(o_shard);
+  c_sweep->add_flag("--mpi", sa.mpi, "under mpirun: rank 0 hands out continuation chains to the other ranks")
+      ->excludes(o_index)
+      ->excludes(o_shard)
+      ->excludes(o_collect);
 
   std::string classify_file;
   bool classify_json = false;
@@ -134,7 +153,11 @@ int main(int argc, char** argv) {
     if (c_cfg->parsed()) return config(cfg, defaults);
     if (c_run->parsed()) return run(ra);
     if (c_cmp->parsed()) return compare(ca);
-    if (c_sweep->parsed()) return sweep(sa);
+    if (c_sweep->parsed()) {
+      if (*o_index) sa.selection.kind = Selection::Index, sa.selection.index = sweep_index;
+      if (*o_shard) sa.selection = parse_shard(sweep_shard);
+      return sweep(sa);
+    }
     if (c_class->parsed()) return classify(classify_file, classify_json);
     for (auto* sub : {m_gen, m_rem, m_chk, m_cnv})
       if (sub->parsed()) ma.action = sub->get_name();

@@ -98,12 +98,12 @@ Study load_study(const std::string& path) {
   toml::table t = parse_toml_file(path);
   Study s;
   s.source = path;
-  static const std::set<std::string> known = {"name",       "scene", "out",  "jobs", "plot",
-                                              "start_from", "set",   "grid", "case"};
+  static const std::set<std::string> known = {"name", "scene",      "out", "jobs", "threads",
+                                              "plot", "start_from", "set", "grid", "case"};
   for (auto&& [k, v] : t)
     if (!known.count(std::string(k.str())))
       fail(path, &v, std::string(k.str()),
-           "unknown key (a study has name, scene, out, jobs, plot, start_from, [set], [grid], [[case]])");
+           "unknown key (a study has name, scene, out, jobs, threads, plot, start_from, [set], [grid], [[case]])");
   auto text = [&](const char* key, std::string& into) {
     if (const toml::node* n = t.get(key)) {
       auto v = n->value_exact<std::string>();
@@ -125,6 +125,11 @@ Study load_study(const std::string& path) {
     auto v = n->value_exact<int64_t>();
     if (!v || *v < 1 || *v > 256) fail(path, n, "jobs", "expected an integer in 1..256");
     s.jobs = static_cast<int>(*v);
+  }
+  if (const toml::node* n = t.get("threads")) {
+    auto v = n->value_exact<int64_t>();
+    if (!v || *v < 1 || *v > 256) fail(path, n, "threads", "expected an integer in 1..256");
+    s.threads = static_cast<int>(*v);
   }
   if (const toml::node* n = t.get("plot")) {
     auto v = n->value_exact<bool>();

@@ -24,6 +24,7 @@ struct Study {
   std::string scene;                // absolute path of the base scene ("" = built-in defaults)
   std::string output_dir;           // "out" key, absolute; empty: out/<name>
   int jobs = 1;                     // default of -j
+  int threads = 1;                  // OpenMP threads per case, unless OMP_NUM_THREADS/SLURM_CPUS_PER_TASK say
   bool plot = true;                 // shape.png per case
   std::vector<std::string> inputs;  // the keys that vary between cases: results.csv columns
   std::vector<StudyCase> cases;     // explicit [[case]] entries first, then the grid

@@ -12,6 +12,7 @@
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
 #include "util/atomic_file.h"
+#include "util/share_dir.h"
 #include "util/version.h"
 
 namespace rbc::io {
@@ -206,10 +207,12 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
   nlohmann::json summary = summary_json(s, model, r);
   if (plot) {
     // The picture is a convenience: a missing matplotlib must not fail a converged run.
-    const std::string cmd = "/usr/bin/python3 '" + std::string(RBC_SOURCE_DIR) + "/tools/figures/plot_shape.py' '" +
-                            (d / "final.vtp").string() + "' '" + (d / "shape.png").string() + "' > /dev/null 2>&1";
-    summary["picture"] =
-        std::system(cmd.c_str()) == 0 ? "shape.png" : "not made (needs /usr/bin/python3 with matplotlib)";
+    const std::string script = share_file("plot_shape.py");
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + (d / "final.vtp").string() + "' '" +
+                            (d / "shape.png").string() + "' > /dev/null 2>&1";
+    summary["picture"] = script.empty()                  ? "not made (share/rbcshape/plot_shape.py not found)"
+                         : std::system(cmd.c_str()) == 0 ? "shape.png"
+                                                         : "not made (needs /usr/bin/python3 with matplotlib)";
   }
   write_file_atomic((d / "summary.json").string(), summary.dump(2) + "\n");
   return summary;

@@ -1,0 +1,26 @@
+#include "app/prepared_scene.h"
+
+#include "util/error.h"
+
+namespace rbc::app {
+
+PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_override) {
+  PreparedScene p;
+  p.scene = std::move(scene);
+  p.meshes = std::make_unique<config::SceneMeshes>(config::build_meshes(p.scene, mesh_override));
+  const auto& ref = p.meshes->reference;
+  // A start outside a barrier limit is refused: the pure laws must be finite there.
+  {
+    energy::Model pure(ref.mesh, ref.x, p.scene.model, false);
+    const energy::Evaluation e = pure.evaluate(p.meshes->start);
+    if (!e.feasible)
+      throw InputError(p.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term + "'" +
+                       (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
+                       ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
+                       ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
+  }
+  p.model = std::make_unique<energy::Model>(ref.mesh, ref.x, p.scene.model, /*continued=*/true);
+  return p;
+}
+
+}  // namespace rbc::app

@@ -1,0 +1,23 @@
+#pragma once
+// A scene made ready to solve: its meshes built and checked, its start inside every barrier
+// limit, its model (continued laws) on the reference mesh. `rbcshape run` and the Python module
+// both start here, so they solve the same problem.
+#include <memory>
+#include <string>
+
+#include "config/scene.h"
+#include "config/scene_mesh.h"
+#include "energy/model.h"
+
+namespace rbc::app {
+
+struct PreparedScene {
+  config::Scene scene;
+  std::unique_ptr<config::SceneMeshes> meshes;  // held by pointer: the model refers to the mesh
+  std::unique_ptr<energy::Model> model;
+};
+
+/// Throws InputError naming the scene file when the start lies outside a barrier limit.
+PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_override = "");
+
+}  // namespace rbc::app
