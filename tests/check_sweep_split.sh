@@ -2,7 +2,7 @@
 # A sweep split across machines gives the serial sweep's results: a 12-case study (level-3
 # discocytes, each a second or less) run whole, then as 3 concurrent shards, then as 12 --index
 # tasks, each split gathered by --collect into a results.csv equal to the serial one. --collect
-# exits 4 while a case is missing. A task killed (SIGKILL) mid-case and re-submitted repeats
+# exits 4 while a case is missing and 3 when one failed. A task killed (SIGKILL) mid-case and re-submitted repeats
 # nothing it had finished and resumes the interrupted case from its checkpoint.
 set -eu
 exe="$1"; scene="$2"; here=$(dirname "$0")
@@ -67,4 +67,25 @@ first_sum=$(md5sum "$out/slow/cases/000_dA0=0.15/summary.json")
 grep -q "1 already finished" "$out/second.log" || { cat "$out/second.log"; exit 1; }
 grep -q "001_dA0=0.17: converged.*: resumed" "$out/second.log" || { cat "$out/second.log"; exit 1; }
 "$exe" sweep "$out/slow.toml" --out "$out/slow" --collect --quiet
+# A case whose process fails (a start outside a spring's barrier: `run` exits 2) is collected as
+# failed, with the run's own message, and --collect exits 3.
+cat > "$out/bad.toml" <<TOML
+scene = "$scene"
+plot = false
+[set]
+"mesh.level" = 3
+"model.references" = "uniform"
+"model.element_sizes" = "given"
+"model.l0" = 0.1
+[[case]]
+name = "outside"
+TOML
+rc=0
+"$exe" sweep "$out/bad.toml" --out "$out/bad" --index 0 --quiet || rc=$?
+[ "$rc" -eq 3 ] || { echo "a failed task: expected exit 3, got $rc"; exit 1; }
+rc=0
+"$exe" sweep "$out/bad.toml" --out "$out/bad" --collect > "$out/bad.log" 2>&1 || rc=$?
+[ "$rc" -eq 3 ] || { echo "--collect of a failed case: expected exit 3, got $rc"; cat "$out/bad.log"; exit 1; }
+grep -q "outside: failed: .*the start mesh is outside the limits of term 'spring'" "$out/bad.log" || { cat "$out/bad.log"; exit 1; }
+grep -q "^outside,,failed,NA,2," "$out/bad/results.csv" || { echo "results.csv: no failed row"; cat "$out/bad/results.csv"; exit 1; }
 echo "split sweeps: shards and array tasks equal the serial sweep; the killed task resumed"

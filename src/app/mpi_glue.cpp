@@ -6,6 +6,7 @@
 // MPI_INIT") or MUMPS's stub calls reach the real MPI inside every Ipopt solve. Loaded with
 // RTLD_DEEPBIND, this module resolves MPI in its own dependencies, and nothing else sees them.
 #include <mpi.h>
+#include <time.h>
 
 extern "C" {
 
@@ -20,10 +21,20 @@ void rbc_mpi_send(long value, int to) {
   MPI_Send(&value, 1, MPI_LONG, to, 0, MPI_COMM_WORLD);
 }
 
+// Polls with a short sleep instead of MPI_Recv, which busy-waits in OpenMPI: rank 0 waits for
+// most of a sweep, and spinning would take a core from the workers (measured on 2 cores, 12
+// level-4 cases: 1.73× over serial with MPI_Recv).
 long rbc_mpi_recv(int* from) {
   long value = 0;
+  MPI_Request request;
   MPI_Status status;
-  MPI_Recv(&value, 1, MPI_LONG, MPI_ANY_SOURCE, 0, MPI_COMM_WORLD, &status);
+  MPI_Irecv(&value, 1, MPI_LONG, MPI_ANY_SOURCE, 0, MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, &status);
+    if (done) break;
+    const timespec pause{0, 2'000'000};  // 2 ms: far below a case's seconds
+    nanosleep(&pause, nullptr);
+  }
   *from = status.MPI_SOURCE;
   return value;
 }
