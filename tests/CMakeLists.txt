@@ -20,6 +20,7 @@ add_executable(rbc_tests
   test_gauss_newton.cpp
   test_load.cpp
   test_sweep_plan.cpp
+  test_kink.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
@@ -62,6 +63,10 @@ rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 # The stretch: a level-3 discocyte pulled with 50 pN converges and reports both diameters.
 rbc_cli_test(run_stretched "load: F = 50 pN on 13 \\+ 13 patch vertices; D_A = 1[0-9]\\.[0-9]+ µm, D_T = [4-7]\\.[0-9]+ µm" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|load.force=\"50 pN\"|--out|${CMAKE_CURRENT_BINARY_DIR}/stretched")
+# The DIAD kink (ks = 6000, level 3: the extremes matrix's first stalled case): converged by the
+# subgradient rule after the corner continuation; with the continuation off, stalled (exit 3).
+rbc_cli_test(run_kink "lbfgs: converged \\(gradient\\).*stopped at the \\|θ\\| kink \\(stalled after [0-9]+ evaluations, [0-9]+ hinges at θ = 0\\); corner smoothing" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|moduli.ks=6000|--out|${CMAKE_CURRENT_BINARY_DIR}/kink")
+rbc_cli_exits(run_kink_off 3 "NOT CONVERGED \\(stalled\\)" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|moduli.ks=6000|--set|solver.kink_continuation=false|--out|${CMAKE_CURRENT_BINARY_DIR}/kink_off")
 rbc_cli_test(config_defaults "kad_prime = 180" "${RBC}|config|--defaults")
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number or a number with one of the units ε, eps, J, pJ" "${RBC}|energy|${D}/bad_wrong_type.toml")

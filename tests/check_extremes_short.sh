@@ -3,8 +3,9 @@
 # lbfgs. Each line names what the case must do: "converge" (exit 0, stop reason gradient), or
 # "stop REASON" (exit 3 with that stop reason and its residual ‖∇U‖∞ above gtol in the
 # summary). Every case: no NaN/inf in its summary, final state inside 98 % of
-# every limit. The four that stop are known limits (docs/results/extremes.md): the DIAD |θ|
-# kink stalls lbfgs at kb = 9600 and 4.8; ks = 60000 and v = 0.45 run out of their 5000 evaluations.
+# every limit. kb = 4.8 ends on the DIAD |θ| kink and converges by the corner continuation
+# (docs/model.md §6); ks = 60000 and v = 0.45 need more than their 5000 evaluations (the full
+# matrix gives 20 000 and they converge).
 set -eu
 exe="$1"; scene="$2"
 out=$(mktemp -d)
@@ -44,8 +45,8 @@ else:
 print(f"{case}: exit {rc} ({s['stop_reason']}), as required")
 PY
 done <<CASES
-stop stalled:moduli.kb=9600
-stop stalled:moduli.kb=4.8
+converge:moduli.kb=9600
+converge:moduli.kb=4.8
 stop max_evaluations:moduli.ks=60000
 converge:moduli.ka=120
 converge:moduli.kad=180000

@@ -146,8 +146,18 @@ TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   EXPECT_GT(s.m.dimple_top, 0.3);
   EXPECT_GT(s.m.dimple_bottom, 0.3);
   EXPECT_LT(s.m.mirror_asymmetry, 0.02);
-  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0"}, solver::Method::Lbfgs);
-  EXPECT_FALSE(off.r.converged);  // the trap the stages avoid; if this ever converges, revisit the rule
+  // Without stages (and without the kink continuation) the sphere lands in the sheared-disc trap
+  // (U = 8071 ε, an E I by the classifier) and stalls there on the |θ| kink.
+  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0",
+                            "solver.kink_continuation=false"},
+                           solver::Method::Lbfgs);
+  EXPECT_FALSE(off.r.converged);
+  EXPECT_GT(off.r.energy / a.r.energy, 1.5);
+  // The corner continuation alone leaves the trap too (measured: 5084 evaluations, U within 3e-4 of
+  // the discocyte's); the stages stay the default: they avoid the trap instead of leaving it.
+  const Solved kink = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0"}, solver::Method::Lbfgs);
+  EXPECT_TRUE(kink.r.converged) << kink.r.stop_reason << " " << kink.r.message;
+  EXPECT_NEAR(kink.r.energy / a.r.energy, 1, 3e-3);
 }
 
 // Sphere of area 140 µm² as reference and start, V0 = 0.8 of its volume. DIAD smoothed: from a

@@ -192,16 +192,42 @@ struct DdadMeasure {
   }
 };
 
-/// ΔA′ = D0 Σ l |θ|_ϵ (direction-independent area difference; ϵ = 0 is the exact |θ|).
+/// ΔA′ = D0 Σ l |θ|_ϵ (direction-independent area difference; ϵ = 0 is the exact |θ|). `corner`
+/// is the kink continuation's own smoothing (solver/kink_continuation.h), never a config key:
+/// |θ| is replaced only where |θ| < w, and exact elsewhere, so that, unlike √(θ² + ϵ²) − ϵ, it
+/// leaves every curved hinge's |θ|, and so ΔA′ and U′, as they are.
 struct DiadMeasure {
-  double D0, eps;
+  double D0, eps, corner = 0;
   static constexpr unsigned needs = geometry::kAngles;
-  double value(const Geometry& g) const { return g.delta_a_prime(D0, eps); }
+  // Inside the corner, w (3/8 + 3/4 u² − 1/8 u⁴) with u = θ/w: equal to |θ| with its first two
+  // derivatives at |θ| = w (C², which L-BFGS needs: a Huber-like C¹ kink in the curvature stalled).
+  double abs(double t) const {
+    if (corner <= 0) return geometry::smooth_abs(t, eps);
+    const double u = t / corner;
+    return std::abs(u) < 1 ? corner * (0.375 + u * u * (0.75 - 0.125 * u * u)) : std::abs(t);
+  }
+  double sign(double t) const {
+    if (corner <= 0) return geometry::smooth_sign(t, eps);
+    const double u = t / corner;
+    return std::abs(u) < 1 ? u * (1.5 - 0.5 * u * u) : (t > 0 ? 1.0 : -1.0);
+  }
+  /// d²|θ|/dθ² (0 for the exact |θ| away from its corner).
+  double curvature(double t) const {
+    if (corner > 0) return std::abs(t) < corner ? 1.5 * (1 - t * t / (corner * corner)) / corner : 0;
+    return eps > 0 ? eps * eps / std::pow(t * t + eps * eps, 1.5) : 0;
+  }
+  double width() const { return corner > 0 ? corner : eps; }
+  double value(const Geometry& g) const {
+    if (corner <= 0) return g.delta_a_prime(D0, eps);
+    double s = 0;
+    for (int j = 0; j < g.mesh().num_edges(); ++j) s += g.length(j) * abs(g.angle(j));
+    return D0 * s;
+  }
   template <class Sink>
   void chain(const Geometry& g, double c, Sink& s) const {
     for (int j = 0; j < g.mesh().num_edges(); ++j) {
-      s.length(j, c * D0 * geometry::smooth_abs(g.angle(j), eps));
-      s.angle(j, c * D0 * g.length(j) * geometry::smooth_sign(g.angle(j), eps));
+      s.length(j, c * D0 * abs(g.angle(j)));
+      s.angle(j, c * D0 * g.length(j) * sign(g.angle(j)));
     }
   }
 };

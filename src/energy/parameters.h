@@ -47,6 +47,7 @@ struct ModelParams {
   double l0 = 0.251, a0 = 0.0273;  // representative element sizes: coefficient formulas only
   ElementSizes element_sizes = ElementSizes::Mesh;
   double diad_smoothing = 0;   // ϵ of docs/model.md §6 (rad); 0 = exact |θ|
+  double diad_corner = 0;      // the kink continuation's local smoothing width (rad); set by the solver only
   double continuation = 0.98;  // fraction of each limit beyond which the continued law is quadratic
   // Classic WLC–POW spring (docs/model.md §4.1).
   double wlc_x0 = 1.0 / 2.2;

@@ -100,7 +100,7 @@ std::unique_ptr<Term> ddad(const ModelParams& p, const Geometry&, LawKind k, boo
   return global_term(Property::Ddad, DdadMeasure{p.D0}, p, k, continued, p.A0);
 }
 std::unique_ptr<Term> diad(const ModelParams& p, const Geometry&, LawKind k, bool continued) {
-  return global_term(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing}, p, k, continued, p.A0);
+  return global_term(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing, p.diad_corner}, p, k, continued, p.A0);
 }
 
 // The load: U = −F S with S the separation of the contact patches along the axis, chosen on the
@@ -222,7 +222,7 @@ const PropertyInfo kTable[] = {
      .make = diad,
      .make_measure =
          [](const ModelParams& p) {
-           return bare(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing});
+           return bare(Property::Diad, DiadMeasure{p.D0, p.diad_smoothing, p.diad_corner});
          }},
     {.property = Property::Load,
      .key = "load",

@@ -188,12 +188,11 @@ class GlobalTermOf final : public GlobalTerm {
   void gauss_newton(const Geometry& g, BlockSink& out) const override {
     if constexpr (requires(const M& m) { m.eps; }) {
       const M& m = measure_.get();
-      if (m.eps <= 0) return;
+      if (m.width() <= 0) return;
       const double c = energy::evaluate(law_, delta(g)).du / norm_;
       if (c <= 0) return;
       for (int j = 0; j < g.mesh().num_edges(); ++j) {
-        const double t = g.angle(j), e2 = m.eps * m.eps;
-        const double w = c * m.D0 * g.length(j) * e2 / std::pow(t * t + e2, 1.5);
+        const double w = c * m.D0 * g.length(j) * m.curvature(g.angle(j));
         if (w < 1e-12) continue;
         LocalGradient lg;
         LocalGradientSink sink{g, lg};
@@ -208,7 +207,7 @@ class GlobalTermOf final : public GlobalTerm {
     return {v.u, v.du / norm_, v.d2u / (norm_ * norm_)};
   }
   double kink_width() const override {
-    if constexpr (requires(const M& m) { m.eps; }) return measure_.get().eps;
+    if constexpr (requires(const M& m) { m.eps; }) return measure_.get().width();
     return -1;
   }
 

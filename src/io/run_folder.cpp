@@ -150,6 +150,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                         {"iterations", r.iterations},
                         {"evaluations", r.evaluations},
                         {"factorizations", r.factorizations},
+                        {"line_search_restarts", r.line_search_restarts},
                         {"wall_time_s", r.wall_time},
                         {"residuals",
                          {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
@@ -164,6 +165,15 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                         {"energy", energy},
                         {"measures", measures_json(m)}};
   if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
+  if (r.kink.used)  // docs/model.md §6: the stop rule at the |θ| kink
+    out["kink"] = {{"corner_hinges", r.kink.corner_hinges},
+                   {"corner_threshold_rad", 1e-5},
+                   {"subgradient_residual", finite_or_null(r.kink.subgradient_residual)},
+                   {"smoothing_stages_rad", r.kink.smoothing},
+                   {"evaluations", r.kink.evaluations},
+                   {"rule",
+                    "converged when ‖∇U‖∞ ≤ gtol with the DIAD subgradient s ∈ [−1, 1] at corner hinges taken "
+                    "from the last smoothed stage; gradient_inf_norm is the raw exact-|θ| gradient"}};
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -192,6 +193,8 @@ class MembraneNlp final : public Ipopt::TNLP {
       r_.stop_reason = "interrupted";
     else if (problem_.evaluations() >= o_.max_evaluations)
       r_.stop_reason = "max_evaluations";
+    else if (iter >= o_.ipopt_max_iterations)
+      r_.stop_reason = "max_iterations";
     return r_.stop_reason.empty();
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* z, const Number*, const Number*, Index m,
@@ -264,7 +267,7 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
   app->Options()->SetNumericValue("acceptable_tol", o.gtol);
   app->Options()->SetIntegerValue("acceptable_iter", 0);
-  app->Options()->SetIntegerValue("max_iter", 100000);
+  app->Options()->SetIntegerValue("max_iter", static_cast<int>(std::min<long>(o.ipopt_max_iterations, 1000000000)));
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.stop_reason = "solver_error";

@@ -55,19 +55,24 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton
   // model (positive definite) can promise steps the true, buckling energy does not honour.
   const double max_step = 0.5 * problem.mean_length(x);
+  double step_cap = max_step;
+  bool restarted = false;  // the line search of this iteration already failed once
   std::deque<Pair> mem;
   auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
   // Stall: U falls by less than 1e-5 (relative to the membrane's energy, not a load's) over 200
-  // iterations while ‖∇U‖∞ stays above 1000·gtol: the signature of the non-smooth |θ| trap of the
-  // DIAD term (docs/model.md §6), where the gradient stays at ~100 ε/µm. A run that converges, even
-  // slowly, has ‖∇U‖∞ below 1 by then.
-  constexpr int kStallIterations = 200;
-  double window_start = e.total;
+  // iterations while ‖∇U‖∞ stays above 1000·gtol and does not fall tenfold: the signature of the
+  // non-smooth |θ| trap of the DIAD term (docs/model.md §6), where the gradient stays at ~100 ε/µm.
+  // A run that converges, even slowly, has ‖∇U‖∞ below 1 by then; one that starts next to its
+  // minimum (a kink stage) has little energy left to lose but a falling gradient.
+  const int kStallIterations = o.stall_iterations;
+  double window_start = e.total, window_gradient = inf_norm(g);
+  const long first = iter;  // a resumed run (or a kink stage) judges progress from its own start
   if (!hooks.resume) mon.record(iter, mon.elapsed(), x, e, g, true);  // a resumed run's first row is already written
   while (true) {
     if (mon.done(g, r)) break;
-    if (iter > 0 && iter % kStallIterations == 0) {
-      if (window_start - e.total < 1e-5 * problem.membrane_energy(e) && inf_norm(g) > 1000 * o.gtol) {
+    if (kStallIterations > 0 && iter > first && iter % kStallIterations == 0 && !restarted) {
+      if (window_start - e.total < 1e-5 * problem.membrane_energy(e) && inf_norm(g) > 1000 * o.gtol &&
+          inf_norm(g) > 0.1 * window_gradient) {
         r.stop_reason = "stalled";
         r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
                     " iterations with |g|inf above 1000 gtol: " +
@@ -77,7 +82,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
                          : "slow progress with no hinge at the |θ| kink (try solver.preconditioner = \"full\")");
         break;
       }
-      window_start = e.total;
+      window_start = e.total, window_gradient = inf_norm(g);
     }
     if (iter > 0 && iter % o.precondition_every == 0) {
       P.rebuild(x);
@@ -92,7 +97,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
     }
     // Weak-Wolfe bracketing line search; an approximate-Wolfe step is accepted when the change
     // in f is at round-off, where Armijo can no longer be decided (src/solver/README.md).
-    double lo = 0, hi = INFINITY, a = std::min(1.0, max_step / std::max(inf_norm(d), 1e-300));
+    double lo = 0, hi = INFINITY, a = std::min(1.0, step_cap / std::max(inf_norm(d), 1e-300));
     bool accepted = false;
     energy::Evaluation en;
     for (int ls = 0; ls < 40 && !accepted; ++ls) {
@@ -112,11 +117,23 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
         accepted = true;
       if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * a;
     }
+    if (!accepted && !restarted) {
+      // Against a barrier the curvature pairs and the preconditioner describe the energy away
+      // from it: start afresh from the last accepted point with both renewed and the first step
+      // capped by the margin left to the nearest limit, once, before giving up.
+      restarted = true;
+      ++r.line_search_restarts;
+      mem.clear();
+      P.rebuild(x);
+      ++r.factorizations;
+      step_cap = max_step * std::max(1 - problem.worst_limit(x).fraction, 0.01);
+      continue;
+    }
     if (!accepted) {
       r.stop_reason = "line_search";
       r.message =
-          "no step satisfied the Wolfe conditions in 40 trials (at a kink? see pinned_edges; "
-          "model.diad_smoothing smooths the DIAD |θ|)";
+          "no step satisfied the Wolfe conditions in 40 trials, nor after a restart with a fresh "
+          "preconditioner and a step capped by the limit margin (at a kink? see pinned_edges)";
       break;
     }
     Pair p{std::vector<double>(x.size()), std::vector<double>(x.size()), 0};
@@ -127,6 +144,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       mem.push_back(std::move(p));
       if (static_cast<int>(mem.size()) > o.memory) mem.pop_front();
     }
+    restarted = false, step_cap = max_step;
     r.x_previous = x;
     x.swap(xn);
     g.swap(gn);

@@ -15,7 +15,7 @@ double inf_norm(const std::vector<double>& v) {
 }
 
 Monitor::Monitor(Problem& problem, const Options& options, const Progress& progress)
-    : problem_(problem), options_(options), progress_(progress) {}
+    : problem_(problem), options_(options), progress_(progress), gtol_(options.gtol) {}
 
 double Monitor::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -67,7 +67,7 @@ bool Monitor::must_stop(Result& r) const {
 }
 
 bool Monitor::done(const std::vector<double>& g, Result& r) const {
-  if (inf_norm(g) <= options_.gtol) {
+  if (inf_norm(g) <= gtol_) {
     r.converged = true;
     r.stop_reason = "gradient";
     return true;

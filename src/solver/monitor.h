@@ -23,6 +23,10 @@ class Monitor {
   /// The common stopping rule at the top of an iteration: converged (‖g‖∞ ≤ gtol), interrupted or
   /// out of budget. Sets r.converged / r.stop_reason and returns true to stop.
   bool done(const std::vector<double>& g, Result& r) const;
+  /// The tolerance done() applies (options.gtol unless set: the kink continuation's stages stop
+  /// at their own).
+  double gtol() const { return gtol_; }
+  void set_gtol(double gtol) { gtol_ = gtol; }
 
   /// Fills the common fields of r from the final state (x, x_previous already in r).
   void finish(Result& r);
@@ -33,6 +37,7 @@ class Monitor {
   Problem& problem_;
   const Options& options_;
   const Progress& progress_;
+  double gtol_;
   long last_recorded_ = -1;
   std::vector<HistoryRow> history_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

@@ -24,9 +24,12 @@ struct Options {
   int precondition_every = 20;    // iterations between preconditioner rebuilds
   double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
   PreconditionerKind preconditioner = PreconditionerKind::Vertex;
-  bool constrain_delta_a = false;  // ipopt: ΔA = ΔA0 as a hard constraint too
-  bool ipopt_warm_start = true;    // ipopt: start from the L-BFGS penalty equilibrium
-  int target_stages = -1;          // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
+  bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
+  bool ipopt_warm_start = true;      // ipopt: start from the L-BFGS penalty equilibrium
+  long ipopt_max_iterations = 1000;  // ipopt: its own iterations (each costs several evaluations)
+  bool kink_continuation = true;     // lbfgs: ϵ-continuation when stopped at the DIAD |θ| kink
+  int stall_iterations = 200;        // lbfgs: the stall test's window (set by the solver, not a config key)
+  int target_stages = -1;            // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 
   /// History rows every this many iterations (verlet: steps, whose rows would otherwise dominate).
@@ -74,6 +77,13 @@ void describe_options(Visitor& v) {
   v.boolean("solver.ipopt_warm_start",
             "ipopt: first find the penalty equilibrium by lbfgs, then hold A and V exactly (much faster)",
             &Options::ipopt_warm_start);
+  v.integer("solver.ipopt_max_iterations",
+            "ipopt: give up (not converged) after this many Ipopt iterations (besides solver.max_evaluations)",
+            &Options::ipopt_max_iterations, 1, 1000000000);
+  v.boolean("solver.kink_continuation",
+            "lbfgs (and ipopt's warm start): when stopped at the exact-|θ| kink of DIAD, minimise smoothed twins "
+            "(ϵ = 1e-3 … 1e-8 rad) and stop on the subgradient rule (docs/model.md §6)",
+            &Options::kink_continuation);
   v.integer("solver.target_stages",
             "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged only for starts "
             "far from the stress-free reference, <= 15 % in V and 25 % in dA0, dA0_prime per stage; 0: never)",

@@ -5,7 +5,14 @@
 namespace rbc::solver {
 
 Problem::Problem(energy::Model& model, std::vector<double> x0)
-    : model_(model), x_(std::move(x0)), geom_(model.mesh()) {}
+    : model_(&model), x_(std::move(x0)), geom_(model.mesh()) {}
+
+energy::Model& Problem::swap_model(energy::Model& m) {
+  energy::Model& old = *model_;
+  model_ = &m;
+  have_last_ = false;  // the cached evaluation was of the other model
+  return old;
+}
 
 void Problem::set_x(std::vector<double> x) {
   x_ = std::move(x);
@@ -20,7 +27,7 @@ const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vect
     return last_;
   }
   ++evaluations_;
-  last_ = model_.evaluate_masked(x, grad, mask);
+  last_ = model_->evaluate_masked(x, grad, mask);
   last_x_.assign(x.begin(), x.end());
   last_grad_ = grad;
   last_mask_ = mask;
@@ -29,15 +36,15 @@ const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vect
 }
 
 const geometry::Geometry& Problem::geometry_at(std::span<const double> x, unsigned needs) {
-  if (model_.geometry().current_at(x, needs)) return model_.geometry();
+  if (model_->geometry().current_at(x, needs)) return model_->geometry();
   if (!geom_.current_at(x, needs)) geom_.update(x, needs);
   return geom_;
 }
 
 Problem::WorstLimit Problem::worst_limit(std::span<const double> x) {
-  const geometry::Geometry& g = geometry_at(x, model_.needs() | geometry::kVolume);
+  const geometry::Geometry& g = geometry_at(x, model_->needs() | geometry::kVolume);
   WorstLimit w;
-  for (const auto& t : model_.terms()) {
+  for (const auto& t : model_->terms()) {
     const energy::LimitUsage u = t->limit_usage(g);
     if (u.fraction > w.fraction) w = {u.fraction, t->name()};
   }
@@ -53,7 +60,7 @@ const energy::GlobalMeasure& Problem::global_measure(energy::Property p) {
     if (m->property() == p) return *m;
   const energy::PropertyInfo& i = energy::info(p);
   if (!i.make_measure) throw std::invalid_argument(std::string(i.key) + " is not a global property");
-  measures_.push_back(i.make_measure(model_.params()));
+  measures_.push_back(i.make_measure(model_->params()));
   return *measures_.back();
 }
 
@@ -66,20 +73,20 @@ void Problem::measure_gradient(const energy::GlobalMeasure& q, std::span<const d
 }
 
 energy::Model::RankOnes Problem::gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask) {
-  return model_.gauss_newton(x, local, mask);
+  return model_->gauss_newton(x, local, mask);
 }
 
 double Problem::linear_energy(const energy::Evaluation& e) const {
   double sum = 0;
-  for (std::size_t i = 0; i < model_.terms().size(); ++i)
-    if (model_.terms()[i]->law() == energy::LawKind::Linear) sum += e.per_term[i];
+  for (std::size_t i = 0; i < model_->terms().size(); ++i)
+    if (model_->terms()[i]->law() == energy::LawKind::Linear) sum += e.per_term[i];
   return sum;
 }
 
 double Problem::membrane_energy(const energy::Evaluation& e) const {
   double sum = 0;
-  for (std::size_t i = 0; i < model_.terms().size(); ++i)
-    if (model_.terms()[i]->law() != energy::LawKind::Linear) sum += std::abs(e.per_term[i]);
+  for (std::size_t i = 0; i < model_->terms().size(); ++i)
+    if (model_->terms()[i]->law() != energy::LawKind::Linear) sum += std::abs(e.per_term[i]);
   return sum;
 }
 

@@ -19,10 +19,16 @@ class Problem {
   /// Starts at x0. The model must outlive the problem.
   Problem(energy::Model& model, std::vector<double> x0);
 
-  const energy::Model& model() const { return model_; }
-  const mesh::TriMesh& mesh() const { return model_.mesh(); }
-  const energy::ModelParams& params() const { return model_.params(); }
-  int dimension() const { return model_.dimension(); }
+  const energy::Model& model() const { return *model_; }
+  energy::Model& model() { return *model_; }
+  const mesh::TriMesh& mesh() const { return model_->mesh(); }
+  const energy::ModelParams& params() const { return model_->params(); }
+  int dimension() const { return model_->dimension(); }
+
+  /// Puts `m` (the same mesh and references) in place of the model and returns the one it
+  /// replaces; counts and history go on. The kink continuation (solver/kink_continuation.h)
+  /// minimises smoothed twins of the model in turn this way.
+  energy::Model& swap_model(energy::Model& m);
 
   /// The current point: the start until a solver moves it.
   const std::vector<double>& x() const { return x_; }
@@ -62,7 +68,7 @@ class Problem {
   energy::Model::RankOnes gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
 
  private:
-  energy::Model& model_;
+  energy::Model* model_;
   std::vector<double> x_;
   long evaluations_ = 0;
   // The last evaluation.

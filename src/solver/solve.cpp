@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "solver/ipopt_solver.h"
+#include "solver/kink_continuation.h"
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
 #include "solver/target_staging.h"
@@ -49,6 +50,7 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
           r = lbfgs(problem, o, hooks, mon);
         }
       }
+      if (stopped_at_kink(problem, o, r)) r = continue_through_kink(problem, o, hooks, mon, r);
       break;
     case Method::Nlopt:
       r = nlopt_lbfgs(problem, o, mon);
@@ -64,7 +66,8 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
         const long before = minimiser.evaluations();
         minimiser.set_x(problem.x());
         Monitor warm(minimiser, o, hooks.progress);
-        const Result w = lbfgs(minimiser, o, {}, warm);
+        Result w = lbfgs(minimiser, o, {}, warm);
+        if (stopped_at_kink(minimiser, o, w)) w = continue_through_kink(minimiser, o, {}, warm, w);
         problem.set_x(w.x);
         problem.add_evaluations(minimiser.evaluations() - before);
         note += "warm start: " + std::to_string(minimiser.evaluations() - before) + " L-BFGS evaluations (" +

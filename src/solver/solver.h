@@ -37,12 +37,22 @@ struct HistoryRow {
   double mean_length = 0, mean_area = 0, mean_curvature = 0;
 };
 
+/// How a run that met the exact |θ| kink of the DIAD term ended (solver/kink_continuation.h).
+struct KinkStop {
+  bool used = false;                // the ϵ-continuation ran
+  std::vector<int> corner_hinges;   // edges with |θ| < 1e-5 rad at the end
+  double subgradient_residual = 0;  // ‖∇U‖∞ with the best subgradient at those hinges (ε/µm)
+  std::vector<double> smoothing;    // the ϵ of each stage (rad), last one last
+  long evaluations = 0;             // spent in the stages
+};
+
 struct Result {
   std::vector<double> x, x_previous;  // final iterate and the one before (for §8's relative changes)
   bool converged = false;
   std::string stop_reason;  // gradient | max_evaluations | t_max | interrupted | line_search | solver_error
   long iterations = 0, evaluations = 0;
   int factorizations = 0;
+  int line_search_restarts = 0;  // lbfgs: failed line searches retried afresh (lbfgs.cpp)
   double wall_time = 0, energy = 0, gnorm_inf = 0;
   std::vector<double> per_term;
   double e_global = 0, e_local = 0;  // docs/model.md §8 relative changes between the last two iterates
@@ -53,6 +63,7 @@ struct Result {
   Method method = Method::Lbfgs;
   Checkpoint final_state;    // what a resumed run would continue from
   bool constrained = false;  // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
+  KinkStop kink;             // converged by the subgradient rule at a kink (then gnorm_inf is the raw ‖∇U‖∞)
   double constraint_violation = 0;
 };
 
