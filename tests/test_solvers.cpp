@@ -148,9 +148,9 @@ TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   EXPECT_LT(s.m.mirror_asymmetry, 0.02);
   // Without stages (and without the kink continuation) the sphere lands in the sheared-disc trap
   // (U = 8071 ε, an E I by the classifier) and stalls there on the |θ| kink.
-  const Solved off = solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0",
-                            "solver.kink_continuation=false"},
-                           solver::Method::Lbfgs);
+  const Solved off =
+      solve({"mesh.level=3", "start.shape=sphere", "solver.target_stages=0", "solver.kink_continuation=false"},
+            solver::Method::Lbfgs);
   EXPECT_FALSE(off.r.converged);
   EXPECT_GT(off.r.energy / a.r.energy, 1.5);
   // The corner continuation alone leaves the trap too (measured: 5084 evaluations, U within 3e-4 of

@@ -109,8 +109,8 @@ Result continue_through_kink(Problem& problem, const Options& o, const Hooks& ou
   std::snprintf(detail, sizeof detail,
                 "stopped at the |θ| kink (%s after %ld evaluations, %zu hinges at θ = 0); corner smoothing 1e-3 … "
                 "%.0e rad in %ld evaluations; subgradient residual %.3e ε/µm",
-                stalled.stop_reason.c_str(), before, r.kink.corner_hinges.size(), smoothing.back(),
-                r.kink.evaluations, r.kink.subgradient_residual);
+                stalled.stop_reason.c_str(), before, r.kink.corner_hinges.size(), smoothing.back(), r.kink.evaluations,
+                r.kink.subgradient_residual);
   r.message = detail + (r.message.empty() ? "" : "; " + r.message);
   return r;
 }
