@@ -117,7 +117,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
         accepted = true;
       if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * a;
     }
-    if (!accepted && !restarted) {
+    if (!accepted && !restarted && o.line_search_restart) {
       // Against a barrier the curvature pairs and the preconditioner describe the energy away
       // from it: start afresh from the last accepted point with both renewed and the first step
       // capped by the margin left to the nearest limit, once, before giving up.

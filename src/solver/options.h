@@ -29,6 +29,7 @@ struct Options {
   long ipopt_max_iterations = 1000;  // ipopt: its own iterations (each costs several evaluations)
   bool kink_continuation = true;     // lbfgs: ϵ-continuation when stopped at the DIAD |θ| kink
   int stall_iterations = 200;        // lbfgs: the stall test's window (set by the solver, not a config key)
+  bool line_search_restart = true;   // lbfgs: retry a failed line search once (set by the solver, not a config key)
   int target_stages = -1;            // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 

@@ -35,23 +35,28 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   if (hooks.resume && o.method != Method::Lbfgs && o.method != Method::Verlet)
     problem.add_evaluations(hooks.resume->evaluations);
   switch (o.method) {
-    case Method::Lbfgs:
-      r = lbfgs(problem, o, hooks, mon);
+    case Method::Lbfgs: {
       // A direct start that fails its line search, typically because a strong ADE push drives
       // elements into their barriers from the stress-free shape (the level-4 S IV stage: 63
-      // evaluations), is redone from x0 with staged targets, counted in the same budget.
-      if (r.stop_reason == "line_search" && stages <= 1 && o.target_stages < 0 && !hooks.resume) {
-        if (const int retry = stages_needed(problem, x0); retry > 1) {
-          const long direct = problem.evaluations();
-          std::string staged;
-          problem.set_x(approach_targets(problem, x0, o, retry, hooks.progress, staged));
-          note =
-              "direct start stopped (line_search after " + std::to_string(direct) + " evaluations, counted); " + staged;
-          r = lbfgs(problem, o, hooks, mon);
-        }
+      // evaluations), is redone from x0 with staged targets, counted in the same budget. Such a
+      // start does not restart its failed line search: pushed on directly, S IV cold converged to
+      // a self-intersecting double invagination, where the staged path reaches S IV. A failure at the
+      // DIAD kink is not a barrier's: it goes to the corner continuation instead.
+      const int retry = stages <= 1 && o.target_stages < 0 && !hooks.resume ? stages_needed(problem, x0) : 0;
+      Options first_try = o;
+      first_try.line_search_restart = retry <= 1;
+      r = lbfgs(problem, first_try, hooks, mon);
+      if (r.stop_reason == "line_search" && retry > 1 && !stopped_at_kink(problem, o, r)) {
+        const long direct = problem.evaluations();
+        std::string staged;
+        problem.set_x(approach_targets(problem, x0, o, retry, hooks.progress, staged));
+        note =
+            "direct start stopped (line_search after " + std::to_string(direct) + " evaluations, counted); " + staged;
+        r = lbfgs(problem, o, hooks, mon);
       }
       if (stopped_at_kink(problem, o, r)) r = continue_through_kink(problem, o, hooks, mon, r);
       break;
+    }
     case Method::Nlopt:
       r = nlopt_lbfgs(problem, o, mon);
       break;
