@@ -28,8 +28,7 @@ int run_exit_code(const solver::Result& r) {
 
 // A solver named on the command line (CLI11 has checked it is one of the names).
 solver::Method parse_method(const std::string& name) {
-  for (const auto& [word, m] : solver::kMethodNames)
-    if (word == name) return m;
+  if (const auto m = solver::method_named(name)) return *m;
   throw InputError("--solver " + name + ": unknown solver");
 }
 

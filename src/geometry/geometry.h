@@ -78,11 +78,14 @@ class Geometry {
   mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
-/// Hinges at the corner of the exact |θ| (|θ| < 1e-5 rad): where the DIAD term has no gradient
+/// |θ| below which a hinge counts as at the corner of the exact |θ| (rad).
+inline constexpr double kCornerAngle = 1e-5;
+
+/// Hinges at the corner of the exact |θ| (|θ| < kCornerAngle): where the DIAD term has no gradient
 /// and a smooth minimiser stalls (docs/model.md §6). Needs angles.
 inline int flat_hinges(const Geometry& g) {
   int n = 0;
-  for (int j = 0; j < g.mesh().num_edges(); ++j) n += std::abs(g.angle(j)) < 1e-5;
+  for (int j = 0; j < g.mesh().num_edges(); ++j) n += std::abs(g.angle(j)) < kCornerAngle;
   return n;
 }
 

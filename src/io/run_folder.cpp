@@ -167,7 +167,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
   if (r.kink.used)  // docs/model.md §6: the stop rule at the |θ| kink
     out["kink"] = {{"corner_hinges", r.kink.corner_hinges},
-                   {"corner_threshold_rad", 1e-5},
+                   {"corner_threshold_rad", geometry::kCornerAngle},
                    {"subgradient_residual", finite_or_null(r.kink.subgradient_residual)},
                    {"smoothing_stages_rad", r.kink.smoothing},
                    {"evaluations", r.kink.evaluations},

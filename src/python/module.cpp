@@ -115,10 +115,9 @@ py::object run(Scene& scene, const py::object& method, const py::object& out) {
   app::PreparedScene& p = scene.prepared();
   if (!method.is_none()) {
     const std::string name = py::str(method).cast<std::string>();
-    bool known = false;
-    for (const auto& [word, m] : solver::kMethodNames)
-      if (word == name) p.scene.solver.method = m, known = true;
-    if (!known) throw InputError("solver '" + name + "': expected lbfgs, nlopt, ipopt or verlet");
+    const auto m = solver::method_named(name);
+    if (!m) throw InputError("solver '" + name + "': expected lbfgs, nlopt, ipopt or verlet");
+    p.scene.solver.method = *m;
   }
   const std::string dir = out.is_none() ? "" : py::str(out).cast<std::string>();
   solver::Hooks hooks;

@@ -2,7 +2,6 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -267,7 +266,7 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
   app->Options()->SetNumericValue("acceptable_tol", o.gtol);
   app->Options()->SetIntegerValue("acceptable_iter", 0);
-  app->Options()->SetIntegerValue("max_iter", static_cast<int>(std::min<long>(o.ipopt_max_iterations, 1000000000)));
+  app->Options()->SetIntegerValue("max_iter", static_cast<int>(o.ipopt_max_iterations));  // ≤ 1e9 by its range
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.stop_reason = "solver_error";

@@ -16,8 +16,8 @@ const energy::GlobalTerm* exact_diad(const energy::Model& m) {
   return nullptr;
 }
 
-constexpr double kCorner = 1e-5;  // rad: geometry::flat_hinges's threshold
-constexpr double kFinest = 1e-7;  // rad: the last stage's width (≤ kCorner: every smoothed hinge is a corner one)
+using geometry::kCornerAngle;
+constexpr double kFinest = 1e-7;  // rad: the last stage's width (≤ kCornerAngle: every smoothed hinge is a corner one)
 
 }  // namespace
 
@@ -41,7 +41,7 @@ KinkStop kink_residual(Problem& problem, const std::vector<double>& x, double sm
   const energy::DiadMeasure exact{D0, 0}, local{D0, 0, smoothing};
   for (int j = 0; j < problem.mesh().num_edges(); ++j) {
     const double t = geo.angle(j);
-    if (std::abs(t) >= kCorner) continue;
+    if (std::abs(t) >= kCornerAngle) continue;
     k.corner_hinges.push_back(j);
     // Replace the exact term's sign(θ_j) by the subgradient the smoothed stationarity chose.
     adj.dtheta[j] = du * D0 * geo.length(j) * (local.sign(t) - exact.sign(t));
@@ -67,7 +67,7 @@ Result continue_through_kink(Problem& problem, const Options& o, const Hooks& ou
     // Once every smoothed hinge is a corner hinge (w ≤ 1e-5) a stage may end the continuation: it
     // is run to gtol/2, so that its residual, corrected to the exact law away from the corner,
     // still meets gtol. The wider stages only steer, to gtol.
-    const bool judged = w <= kCorner * 1.001;
+    const bool judged = w <= kCornerAngle * 1.001;
     mon.set_gtol(judged ? 0.5 * o.gtol : o.gtol);
     p.diad_corner = w;
     energy::Model smoothed = exact.with_params(p);

@@ -71,8 +71,9 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   while (true) {
     if (mon.done(g, r)) break;
     if (kStallIterations > 0 && iter > first && iter % kStallIterations == 0 && !restarted) {
-      if (window_start - e.total < 1e-5 * problem.membrane_energy(e) && inf_norm(g) > 1000 * o.gtol &&
-          inf_norm(g) > 0.1 * window_gradient) {
+      const double gnorm = inf_norm(g);
+      if (window_start - e.total < 1e-5 * problem.membrane_energy(e) && gnorm > 1000 * o.gtol &&
+          gnorm > 0.1 * window_gradient) {
         r.stop_reason = "stalled";
         r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
                     " iterations with |g|inf above 1000 gtol: " +
@@ -82,7 +83,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
                          : "slow progress with no hinge at the |θ| kink (try solver.preconditioner = \"full\")");
         break;
       }
-      window_start = e.total, window_gradient = inf_norm(g);
+      window_start = e.total, window_gradient = gnorm;
     }
     if (iter > 0 && iter % o.precondition_every == 0) {
       P.rebuild(x);

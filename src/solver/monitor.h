@@ -23,9 +23,8 @@ class Monitor {
   /// The common stopping rule at the top of an iteration: converged (‖g‖∞ ≤ gtol), interrupted or
   /// out of budget. Sets r.converged / r.stop_reason and returns true to stop.
   bool done(const std::vector<double>& g, Result& r) const;
-  /// The tolerance done() applies (options.gtol unless set: the kink continuation's stages stop
-  /// at their own).
-  double gtol() const { return gtol_; }
+  /// Sets the tolerance done() applies (options.gtol until then): the kink continuation's stages
+  /// stop at their own.
   void set_gtol(double gtol) { gtol_ = gtol; }
 
   /// Fills the common fields of r from the final state (x, x_previous already in r).

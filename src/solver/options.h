@@ -2,6 +2,7 @@
 // The solver options: one struct, read by every solver and filled by the config schema, which is
 // built from describe_options() below. A new option is a field here, one line in
 // describe_options(), and its use in a solver.
+#include <optional>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -46,6 +47,13 @@ inline std::string_view method_name(Method m) {
   for (const auto& [name, value] : kMethodNames)
     if (value == m) return name;
   return "?";
+}
+
+/// The method called `name`, or none.
+inline std::optional<Method> method_named(std::string_view name) {
+  for (const auto& [word, value] : kMethodNames)
+    if (word == name) return value;
+  return std::nullopt;
 }
 
 /// Calls the visitor once per configurable option with its config key, documentation, unit,

@@ -40,8 +40,8 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
       // elements into their barriers from the stress-free shape (the level-4 S IV stage: 63
       // evaluations), is redone from x0 with staged targets, counted in the same budget. Such a
       // start does not restart its failed line search: pushed on directly, S IV cold converged to
-      // a self-intersecting double invagination, where the staged path reaches S IV. A failure at the
-      // DIAD kink is not a barrier's: it goes to the corner continuation instead.
+      // a self-intersecting double invagination, where the staged path reaches the targets as a
+      // cup. A failure at the DIAD kink is not a barrier's: it goes to the corner continuation.
       const int retry = stages <= 1 && o.target_stages < 0 && !hooks.resume ? stages_needed(problem, x0) : 0;
       Options first_try = o;
       first_try.line_search_restart = retry <= 1;
