@@ -169,11 +169,17 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
     out["kink"] = {{"corner_hinges", r.kink.corner_hinges},
                    {"corner_threshold_rad", geometry::kCornerAngle},
                    {"subgradient_residual", finite_or_null(r.kink.subgradient_residual)},
+                   {"method", r.kink.method},
                    {"smoothing_stages_rad", r.kink.smoothing},
                    {"evaluations", r.kink.evaluations},
-                   {"rule",
-                    "converged when ‖∇U‖∞ ≤ gtol with the DIAD subgradient s ∈ [−1, 1] at corner hinges taken "
-                    "from the last smoothed stage; gradient_inf_norm is the raw exact-|θ| gradient"}};
+                   {"rule", r.kink.method == "l1 split"
+                                ? "Ipopt with |θ| = p + n, θ = p − n, p, n ≥ 0 at hinges near the corner: converged "
+                                  "when ‖∇L‖∞ of the exact energy ≤ gtol with each corner hinge's multiplier (clamped "
+                                  "to the DIAD subgradient bound U′ D0 l) as its subgradient; gradient_inf_norm is "
+                                  "‖∇L‖∞ of the split problem"
+                                : "converged when ‖∇U‖∞ ≤ gtol with the DIAD subgradient s ∈ [−1, 1] at corner "
+                                  "hinges taken from the last smoothed stage; gradient_inf_norm is the raw "
+                                  "exact-|θ| gradient"}};
   return out;
 }
 

@@ -2,11 +2,15 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
 #include "geometry/hessians.h"
+#include "solver/kink_continuation.h"
+#include "solver/split_hinges.h"
 #include "util/interrupt.h"
 
 namespace rbc::solver {
@@ -60,13 +64,15 @@ class HessianSink final : public energy::BlockSink {
   double f_;
 };
 
-// Variables z = (x, s): the 3·#V coordinates and one lifted variable s_k per curved global objective
-// term (ΔA, ΔA′), tied to its measure by the constraint Q_k(x) − s_k = 0. The lifted terms' stiffness then
-// sits on the Hessian diagonal instead of in a dense rank-one block, so the Hessian stays sparse and
-// carries the Gauss–Newton curvature of every objective term.
+// Variables z = (x, s, p, n): the 3·#V coordinates, one lifted variable s_k per curved global
+// objective term (ΔA, ΔA′), tied to its measure by the constraint Q_k(x) − s_k = 0, and the ℓ1 split
+// p_j, n_j ≥ 0 of the hinges near the |θ| kink (solver/split_hinges.h) with their rows
+// θ_j − p_j + n_j = 0 last. The lifted terms' stiffness sits on the Hessian diagonal instead of in a
+// dense rank-one block, so the Hessian stays sparse and carries the Gauss–Newton curvature of every
+// objective term.
 class MembraneNlp final : public Ipopt::TNLP {
  public:
-  MembraneNlp(Problem& problem, const Options& o, Monitor& mon, Result& r)
+  MembraneNlp(Problem& problem, const Options& o, Monitor& mon, Result& r, const SplitHinges& split)
       : problem_(problem),
         x0_(problem.x()),
         o_(o),
@@ -74,6 +80,8 @@ class MembraneNlp final : public Ipopt::TNLP {
         r_(r),
         nx_(static_cast<Index>(x0_.size())),
         pattern_(problem.mesh()),
+        split_(split),
+        H_(split.size()),
         last_finite_(x0_) {
     const auto& p = problem.params();
     using energy::Property;
@@ -86,32 +94,38 @@ class MembraneNlp final : public Ipopt::TNLP {
       for (const auto& c : hard_) hard |= c.measure->property() == terms[i]->property();
       // A linear global term (a load) has no stiffness to move to the diagonal: lifted, its
       // variable would have no curvature at all. It stays in the objective, on x.
-      if (!global || terms[i]->law() == energy::LawKind::Linear)
+      if (!global || terms[i]->law() == energy::LawKind::Linear) {
         direct_mask_ |= 1u << i;
-      else if (!hard)
+      } else if (!hard) {
+        if (split.splits(global)) diad_ = static_cast<int>(lifted_.size());
         lifted_.push_back(global), lifted_mask_ |= 1u << i;
+      }
     }
+    L_ = static_cast<Index>(lifted_.size());
+    dense_ = static_cast<Index>(hard_.size()) + L_;
+    if (diad_ < 0) H_ = 0;  // DIAD held hard or absent: nothing to split
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
-    const Index L = static_cast<Index>(lifted_.size());
-    n = nx_ + L;
-    m = static_cast<Index>(hard_.size()) + L;
-    nnz_jac = m * nx_ + L;
-    nnz_h = static_cast<Index>(pattern_.rows.size()) + L;
+    n = nx_ + L_ + 2 * H_;
+    m = dense_ + H_;
+    nnz_jac = jacobian_entries();
+    nnz_h = static_cast<Index>(pattern_.rows.size()) + L_;
     style = C_STYLE;
     return true;
   }
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
     std::fill(xl, xl + n, -2e19);
     std::fill(xu, xu + n, 2e19);
+    std::fill(xl + nx_ + L_, xl + n, 0.0);  // p, n ≥ 0
     std::fill(gl, gl + m, 0.0);
     std::fill(gu, gu + m, 0.0);
     return true;
   }
   bool get_starting_point(Index, bool, Number* z, bool, Number*, Number*, Index, bool, Number*) override {
     std::copy(x0_.begin(), x0_.end(), z);
-    for (std::size_t k = 0; k < lifted_.size(); ++k) z[nx_ + k] = problem_.measure_value(lifted_[k]->measure(), x0_);
+    if (H_) split_.start(problem_.geometry_at(x0_, geometry::kAngles), z + nx_ + L_, z + nx_ + L_ + H_);
+    for (Index k = 0; k < L_; ++k) z[nx_ + k] = lifted_value(k, z);
     return true;
   }
   bool eval_f(Index, const Number* z, bool, Number& f) override {
@@ -119,37 +133,45 @@ class MembraneNlp final : public Ipopt::TNLP {
     f = f_;
     return std::isfinite(f_);  // +inf past a limit: Ipopt cuts the step back
   }
-  bool eval_grad_f(Index, const Number* z, bool, Number* g) override {
+  bool eval_grad_f(Index n, const Number* z, bool, Number* g) override {
     objective(z);
     if (!std::isfinite(f_)) return false;
     std::copy(g_.begin(), g_.end(), g);
-    for (std::size_t k = 0; k < lifted_.size(); ++k) g[nx_ + k] = lifted_[k]->law_of_measure(z[nx_ + k]).du;
+    for (Index k = 0; k < L_; ++k) g[nx_ + k] = lifted_[k]->law_of_measure(z[nx_ + k]).du;
+    std::fill(g + nx_ + L_, g + n, 0.0);
     return true;
   }
   bool eval_g(Index, const Number* z, bool, Index, Number* g) override {
     const std::span<const double> x(z, nx_);
     for (std::size_t k = 0; k < hard_.size(); ++k)
       g[k] = problem_.measure_value(*hard_[k].measure, x) - hard_[k].target;
-    for (std::size_t k = 0; k < lifted_.size(); ++k)
-      g[hard_.size() + k] = problem_.measure_value(lifted_[k]->measure(), x) - z[nx_ + k];
+    for (Index k = 0; k < L_; ++k) g[hard_.size() + k] = lifted_value(k, z) - z[nx_ + k];
+    if (H_) split_.row_residuals(geometry(z), p(z), n(z), g + dense_);
     return true;
   }
-  bool eval_jac_g(Index, const Number* z, bool, Index m, Index, Index* rows, Index* cols, Number* values) override {
+  bool eval_jac_g(Index, const Number* z, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
     const Index C = static_cast<Index>(hard_.size());
     if (!values) {
       Index e = 0;
-      for (Index k = 0; k < m; ++k)
+      for (Index k = 0; k < dense_; ++k)
         for (Index i = 0; i < nx_; ++i, ++e) rows[e] = k, cols[e] = i;
-      for (std::size_t k = 0; k < lifted_.size(); ++k, ++e)
-        rows[e] = C + static_cast<Index>(k), cols[e] = nx_ + static_cast<Index>(k);
+      for (Index k = 0; k < L_; ++k, ++e) rows[e] = C + k, cols[e] = nx_ + k;
+      for (Index k = 0; k < 2 * H_; ++k, ++e) rows[e] = C + diad_, cols[e] = nx_ + L_ + k;
+      split_.row_pattern(problem_.mesh(), dense_, nx_ + L_, nx_ + L_ + H_, rows + e, cols + e);
       return true;
     }
     const std::span<const double> x(z, nx_);
     for (Index k = 0; k < C; ++k)
       problem_.measure_gradient(*hard_[k].measure, x, std::span<double>(values + k * nx_, nx_));
-    for (std::size_t k = 0; k < lifted_.size(); ++k)
+    for (Index k = 0; k < L_; ++k)
       problem_.measure_gradient(lifted_[k]->measure(), x, std::span<double>(values + (C + k) * nx_, nx_));
-    for (std::size_t k = 0; k < lifted_.size(); ++k) values[m * nx_ + k] = -1.0;
+    Number* e = values + dense_ * nx_;
+    std::fill(e, e + L_, -1.0);
+    if (H_) {
+      const std::span<double> diad_row(values + (C + diad_) * nx_, nx_);
+      split_.measure_change_gradient(geometry(z), p(z), n(z), diad_row, e + L_, e + L_ + H_);
+      split_.row_values(geometry(z), e + L_ + 2 * H_);
+    }
     return true;
   }
   bool eval_h(Index, const Number* z, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
@@ -158,14 +180,14 @@ class MembraneNlp final : public Ipopt::TNLP {
     if (!values) {
       std::copy(pattern_.rows.begin(), pattern_.rows.end(), rows);
       std::copy(pattern_.cols.begin(), pattern_.cols.end(), cols);
-      for (std::size_t k = 0; k < lifted_.size(); ++k) rows[nh + k] = cols[nh + k] = nx_ + static_cast<Index>(k);
+      for (Index k = 0; k < L_; ++k) rows[nh + k] = cols[nh + k] = nx_ + k;
       return true;
     }
     std::fill(values, values + nh, 0.0);
     HessianSink sink(pattern_, values, obj_factor);
     // The lifted terms add their own sparse curvature (DIAD smoothing) through the same blocks.
     problem_.gauss_newton(std::span<const double>(z, nx_), sink, direct_mask_ | lifted_mask_);
-    for (std::size_t k = 0; k < lifted_.size(); ++k)
+    for (Index k = 0; k < L_; ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
     // The exact curvature of the hard A and V constraints, λ_k ∇²c_k: without it Ipopt's steps
     // ignore how the constraint surface bends and it can end at "acceptable" (‖∇L‖∞ ~ 1e-3) on
@@ -207,29 +229,69 @@ class MembraneNlp final : public Ipopt::TNLP {
       r_.gnorm_inf = INFINITY;
       return;
     }
-    // ‖∇f + Jᵀλ‖∞ over all variables, and the largest constraint violation, in our own units.
-    std::vector<double> grad(n), jac(static_cast<std::size_t>(m) * nx_ + lifted_.size());
-    std::vector<Index> rows(jac.size()), cols(jac.size());
+    // ‖∇f + Jᵀλ‖∞ over x and s (p, n sit on their bounds, with their own multipliers), and the
+    // largest constraint violation, in our own units.
+    const Index nnz = jacobian_entries();
+    std::vector<double> grad(n), jac(nnz);
+    std::vector<Index> rows(nnz), cols(nnz);
     if (!eval_grad_f(n, z, true, grad.data())) {
       r_.gnorm_inf = INFINITY;
       return;
     }
     eval_jac_g(n, z, true, m, 0, rows.data(), cols.data(), nullptr);
     eval_jac_g(n, z, true, m, 0, nullptr, nullptr, jac.data());
-    for (std::size_t e = 0; e < jac.size(); ++e) grad[cols[e]] += lambda[rows[e]] * jac[e];
+    for (Index e = 0; e < nnz; ++e) grad[cols[e]] += lambda[rows[e]] * jac[e];
+    grad.resize(nx_ + L_);
     r_.gnorm_inf = inf_norm(grad);
     for (Index k = 0; k < m; ++k) r_.constraint_violation = std::max(r_.constraint_violation, std::abs(g[k]));
+    if (H_) kink_residual(z, lambda, grad);
   }
   Index iterations() const { return iterations_; }
 
  private:
+  // The exact energy's residual at a split solution: ∇L with the split taken out again (ΔA′ back to
+  // its own l|θ| with sign θ) and, at hinges at the corner, the DIAD subgradient the hinge's
+  // multiplier chose, clamped to what the subgradient can supply. U′ is the DIAD row's multiplier,
+  // as for every lifted term: U′ at the exact ΔA′(x) differs from it by U″ times the constraint
+  // tolerance, and U″ ~ 1e6 ε/µm⁴ turned 4e-8 µm² of it into 3e-4 ε/µm (level 3, ks = 6e3).
+  void kink_residual(const Number* z, const Number* lambda, std::vector<double>& grad) {
+    const geometry::Geometry& geo = geometry(z);
+    const double du = lambda[hard_.size() + diad_];
+    std::vector<double> change(nx_, 0.0), dp(H_), dn(H_);
+    split_.measure_change_gradient(geo, p(z), n(z), change, dp.data(), dn.data());
+    for (Index i = 0; i < nx_; ++i) grad[i] -= du * change[i];
+    std::vector<double> rows(static_cast<std::size_t>(SplitHinges::kRowEntries) * H_);
+    split_.row_values(geo, rows.data());
+    std::vector<Index> rr(rows.size()), cc(rows.size());
+    split_.row_pattern(problem_.mesh(), 0, nx_ + L_, nx_ + L_ + H_, rr.data(), cc.data());
+    for (std::size_t e = 0; e < rows.size(); ++e)  // Σ μ_j ∇θ_j out
+      if (cc[e] < nx_) grad[cc[e]] -= lambda[dense_ + rr[e]] * rows[e];
+    r_.kink.used = true;
+    r_.kink.method = "l1 split";
+    r_.kink.corner_hinges.clear();
+    for (int j : split_.edges())
+      if (std::abs(geo.angle(j)) < geometry::kCornerAngle) r_.kink.corner_hinges.push_back(j);
+    split_.add_corner_subgradient(geo, std::span<const double>(lambda + dense_, H_), du,
+                                  std::span<double>(grad.data(), nx_));
+    r_.kink.subgradient_residual = inf_norm(grad);
+  }
+  Index jacobian_entries() const { return dense_ * nx_ + L_ + 2 * H_ + SplitHinges::kRowEntries * H_; }
+  const double* p(const Number* z) const { return z + nx_ + L_; }
+  const double* n(const Number* z) const { return z + nx_ + L_ + H_; }
+  const geometry::Geometry& geometry(const Number* z) {
+    return problem_.geometry_at(std::span<const double>(z, nx_), geometry::kAngles);
+  }
+  // The lifted measure Q_k(x), with the split's change when it is ΔA′.
+  double lifted_value(Index k, const Number* z) {
+    const double q = problem_.measure_value(lifted_[k]->measure(), std::span<const double>(z, nx_));
+    return k == diad_ && H_ ? q + split_.measure_change(geometry(z), p(z), n(z)) : q;
+  }
   void objective(const Number* z) {
-    if (have_f_ && std::equal(z, z + nx_, x_.begin()) && std::equal(z + nx_, z + nx_ + lifted_.size(), s_.begin()))
-      return;
+    if (have_f_ && std::equal(z, z + nx_, x_.begin()) && std::equal(z + nx_, z + nx_ + L_, s_.begin())) return;
     x_.assign(z, z + nx_);
-    s_.assign(z + nx_, z + nx_ + lifted_.size());
+    s_.assign(z + nx_, z + nx_ + L_);
     f_ = problem_.evaluate(x_, g_, direct_mask_).total;
-    for (std::size_t k = 0; k < lifted_.size(); ++k) f_ += lifted_[k]->law_of_measure(s_[k]).u;
+    for (Index k = 0; k < L_; ++k) f_ += lifted_[k]->law_of_measure(s_[k]).u;
     have_f_ = true;
     if (std::isfinite(f_)) last_finite_ = x_;
   }
@@ -240,8 +302,12 @@ class MembraneNlp final : public Ipopt::TNLP {
   Result& r_;
   Index nx_;
   HessianPattern pattern_;
+  const SplitHinges& split_;
+  Index H_;  // split hinges
   std::vector<Constraint> hard_;
   std::vector<const energy::GlobalTerm*> lifted_;
+  Index L_ = 0, dense_ = 0;                     // lifted terms; rows with a dense x part (hard and lifted)
+  int diad_ = -1;                               // DIAD's index among the lifted terms when it is split
   unsigned direct_mask_ = 0, lifted_mask_ = 0;  // terms evaluated on x; terms on their lifted variable
   std::vector<double> x_, s_, g_, last_finite_;
   double f_ = 0;
@@ -255,7 +321,9 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   Result r;
   r.constrained = true;
   const std::vector<double> x0 = problem.x();
-  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r);
+  const energy::GlobalTerm* diad = o.kink_continuation ? exact_diad(problem.model()) : nullptr;
+  const SplitHinges split(diad, problem.geometry_at(x0, geometry::kAngles), problem.params().D0);
+  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r, split);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);  // no console output
   app->Options()->SetStringValue("linear_solver", "mumps");                           // the only one Debian's Ipopt has
   app->Options()->SetIntegerValue("mumps_pivot_order",
@@ -268,6 +336,14 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   app->Options()->SetIntegerValue("acceptable_iter", 0);
   app->Options()->SetIntegerValue("max_iter", static_cast<int>(o.ipopt_max_iterations));  // ≤ 1e9 by its range
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (split.size()) {
+    // The split variables start on their bounds (p or n = 0): pushed in by 1e-2 (Ipopt's default)
+    // they would bend every split hinge by a hundredth of a radian; and a small first barrier
+    // keeps the rest of them near zero on a warm start.
+    app->Options()->SetNumericValue("bound_push", 1e-8);
+    app->Options()->SetNumericValue("bound_frac", 1e-8);
+    app->Options()->SetNumericValue("mu_init", 1e-6);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.stop_reason = "solver_error";
     r.message = "Ipopt failed to initialise";
@@ -278,8 +354,10 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   if (r.x.empty()) r.x = x0;
   r.iterations = nlp->iterations();
   // One stopping rule for every solver: our own ‖∇L‖∞ ≤ gtol with the constraints met, whatever
-  // Ipopt's status says (it also stops at "acceptable" points).
-  if (r.stop_reason.empty() && r.gnorm_inf <= o.gtol && r.constraint_violation <= 1e-8) {
+  // Ipopt's status says (it also stops at "acceptable" points); with split hinges, on the exact
+  // energy with the subgradient at the corner.
+  const double residual = r.kink.used ? r.kink.subgradient_residual : r.gnorm_inf;
+  if (r.stop_reason.empty() && residual <= o.gtol && r.constraint_violation <= 1e-8) {
     r.converged = true;
     r.stop_reason = "gradient";
   } else if (r.stop_reason.empty()) {
@@ -287,6 +365,12 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   }
   r.message = "Ipopt status " + std::to_string(static_cast<int>(status)) + "; constraint violation " +
               std::to_string(r.constraint_violation);
+  if (split.size()) {
+    char detail[160];
+    std::snprintf(detail, sizeof detail, "; |θ| split at every hinge (ΔA′ pushed down); %zu at the corner at the end",
+                  r.kink.corner_hinges.size());
+    r.message += detail;
+  }
   return r;
 }
 

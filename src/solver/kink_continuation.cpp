@@ -9,17 +9,16 @@
 namespace rbc::solver {
 namespace {
 
-// The DIAD term of the model when it has the exact |θ| (kink width 0), else null.
+using geometry::kCornerAngle;
+constexpr double kFinest = 1e-7;  // rad: the last stage's width (≤ kCornerAngle: every smoothed hinge is a corner one)
+
+}  // namespace
+
 const energy::GlobalTerm* exact_diad(const energy::Model& m) {
   for (const auto& t : m.terms())
     if (const energy::GlobalTerm* g = t->global(); g && g->kink_width() == 0) return g;
   return nullptr;
 }
-
-using geometry::kCornerAngle;
-constexpr double kFinest = 1e-7;  // rad: the last stage's width (≤ kCornerAngle: every smoothed hinge is a corner one)
-
-}  // namespace
 
 bool stopped_at_kink(Problem& problem, const Options& o, const Result& r) {
   if (!o.kink_continuation) return false;
@@ -98,6 +97,7 @@ Result continue_through_kink(Problem& problem, const Options& o, const Hooks& ou
   if (!best.kink.smoothing.empty()) r = best;
   if (r.kink.smoothing.empty()) r.kink = kink_residual(problem, r.x, smoothing.back()), r.kink.smoothing = smoothing;
   r.kink.used = true;
+  r.kink.method = "corner smoothing";
   r.kink.evaluations = problem.evaluations() - before;
   if (r.kink.subgradient_residual <= o.gtol) {
     r.converged = true;

@@ -26,6 +26,9 @@
 
 namespace rbc::solver {
 
+/// The model's DIAD term when it has the exact |θ| (kink width 0), else null.
+const energy::GlobalTerm* exact_diad(const energy::Model& m);
+
 /// Whether `r` stopped at the kink (stalled, or a failed line search, with hinges at θ = 0 under
 /// an exact-|θ| DIAD term) and the options ask for the continuation.
 bool stopped_at_kink(Problem& problem, const Options& o, const Result& r);

@@ -28,7 +28,7 @@ struct Options {
   bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
   bool ipopt_warm_start = true;      // ipopt: start from the L-BFGS penalty equilibrium
   long ipopt_max_iterations = 1000;  // ipopt: its own iterations (each costs several evaluations)
-  bool kink_continuation = true;     // lbfgs: ϵ-continuation when stopped at the DIAD |θ| kink
+  bool kink_continuation = true;     // the DIAD |θ| kink: lbfgs's corner continuation, Ipopt's ℓ1 split
   int stall_iterations = 200;        // lbfgs: the stall test's window (set by the solver, not a config key)
   bool line_search_restart = true;   // lbfgs: retry a failed line search once (set by the solver, not a config key)
   int target_stages = -1;            // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
@@ -90,8 +90,9 @@ void describe_options(Visitor& v) {
             "ipopt: give up (not converged) after this many Ipopt iterations (besides solver.max_evaluations)",
             &Options::ipopt_max_iterations, 1, 1000000000);
   v.boolean("solver.kink_continuation",
-            "lbfgs (and ipopt's warm start): when stopped at the exact-|θ| kink of DIAD, minimise smoothed twins "
-            "(ϵ = 1e-3 … 1e-8 rad) and stop on the subgradient rule (docs/model.md §6)",
+            "the exact-|θ| kink of DIAD: lbfgs (and ipopt's warm start), when stopped there, minimises "
+            "corner-smoothed twins (w = 1e-3 … 1e-7 rad); ipopt splits |θ| = p + n at hinges near the corner; both "
+            "stop on the subgradient rule (docs/model.md §6)",
             &Options::kink_continuation);
   v.integer("solver.target_stages",
             "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged only for starts "
