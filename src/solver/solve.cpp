@@ -53,6 +53,16 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
         note =
             "direct start stopped (line_search after " + std::to_string(direct) + " evaluations, counted); " + staged;
         r = lbfgs(problem, o, hooks, mon);
+        // The staged path can fail too (S IV at level 3: its stages end pressed against the spring
+        // barrier, 41 crossing face pairs, E = 2.3e5 ε): the direct start is then pushed on, with
+        // its line search restarted (level 3: converged, 13 507 evaluations in all, to a state 10 %
+        // short of V0 with E = 2.2e5 ε: the level-3 mesh cannot hold S IV's push within the limits).
+        if (r.stop_reason == "line_search" && !stopped_at_kink(problem, o, r)) {
+          note += "staged path stopped (line_search after " + std::to_string(problem.evaluations() - direct) +
+                  " evaluations, counted); direct start again with line-search restarts; ";
+          problem.set_x(x0);
+          r = lbfgs(problem, o, hooks, mon);
+        }
       }
       if (stopped_at_kink(problem, o, r)) r = continue_through_kink(problem, o, hooks, mon, r);
       break;
