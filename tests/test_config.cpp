@@ -122,7 +122,10 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"[model]\nbending_scale = \"3pi\"\n", "'3pi' is not one of 2pi | pi"},
         Refusal{"[terms]\nspring = \"maybe\"\n", "key 'terms.spring'"}, Refusal{"units = \"cgs\"\n", ":1: key 'units'"},
         Refusal{"[moduli\nks = 1\n", ":1"},
-        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"}),
+        Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"},
+        Refusal{"[terms]\nspring = \"off\"\nbending = \"off\"\nlocal_area = \"off\"\ntotal_area = \"off\"\n"
+                "volume = \"off\"\nddad = \"off\"\ndiad = \"off\"\n",
+                ":1: key 'terms': every term is off: the scene has no energy to minimise"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Config, LoadSectionSwitchesTheLoadOnWithForcesInAnyUnit) {

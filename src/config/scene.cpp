@@ -519,6 +519,9 @@ Scene read_table(toml::table& t, Context& c) {
     energy::law_from_word(i, s.terms[static_cast<int>(i.property)], s.form, law);  // the schema checked the word
     s.model.set_law(i.property, law);
   }
+  bool any_on = false;
+  for (const energy::PropertyInfo& i : energy::properties()) any_on |= s.model.on(i.property);
+  if (!any_on) c.fail("terms", find(t, "terms"), "every term is off: the scene has no energy to minimise");
   for (const energy::ParamIssue& issue : energy::validate(s.model))
     c.fail(issue.key, find(t, issue.key), issue.message);
   if (s.mesh.source == MeshSource::File && s.mesh.file.empty())
