@@ -72,7 +72,8 @@ class HessianSink final : public energy::BlockSink {
 // objective term.
 class MembraneNlp final : public Ipopt::TNLP {
  public:
-  MembraneNlp(Problem& problem, const Options& o, Monitor& mon, Result& r, const SplitHinges& split)
+  MembraneNlp(Problem& problem, const Options& o, Monitor& mon, Result& r, const SplitHinges& split, bool curvature,
+              Index first)
       : problem_(problem),
         x0_(problem.x()),
         o_(o),
@@ -82,6 +83,8 @@ class MembraneNlp final : public Ipopt::TNLP {
         pattern_(problem.mesh()),
         split_(split),
         H_(split.size()),
+        curvature_(curvature),
+        first_(first),
         last_finite_(x0_) {
     const auto& p = problem.params();
     using energy::Property;
@@ -189,11 +192,10 @@ class MembraneNlp final : public Ipopt::TNLP {
     problem_.gauss_newton(std::span<const double>(z, nx_), sink, direct_mask_ | lifted_mask_);
     for (Index k = 0; k < L_; ++k)
       values[nh + k] = obj_factor * std::max(0.0, lifted_[k]->law_of_measure(z[nx_ + k]).d2u);
-    // The exact curvature of the hard A and V constraints, λ_k ∇²c_k: without it Ipopt's steps
-    // ignore how the constraint surface bends and it can end at "acceptable" (‖∇L‖∞ ~ 1e-3) on
-    // vesicles. ΔA's (bilayer couple) is left out: it is not needed for convergence here.
+    // The exact curvature of the hard A and V constraints, λ_k ∇²c_k (first attempt, see ipopt()).
+    // ΔA's (bilayer couple) is left out: it is not needed for convergence here.
     const std::span<const double> x(z, nx_);
-    for (std::size_t k = 0; k < hard_.size(); ++k) {
+    for (std::size_t k = 0; k < (curvature_ ? hard_.size() : 0); ++k) {
       HessianSink constraint(pattern_, values, lambda[k]);
       const geometry::HessianBlock add = [&constraint](int a, int b, const double* m) { constraint.add(a, b, m); };
       const energy::Property p = hard_[k].measure->property();
@@ -208,13 +210,13 @@ class MembraneNlp final : public Ipopt::TNLP {
     if (!x_.empty()) {  // the history row carries the whole energy, lifted terms included
       std::vector<double> g;
       const energy::Evaluation e = problem_.evaluate(x_, g);
-      mon_.record(iter, mon_.elapsed(), x_, e, g, true);
+      mon_.record(first_ + iter, mon_.elapsed(), x_, e, g, true);
     }
     if (interrupt_requested())
       r_.stop_reason = "interrupted";
     else if (problem_.evaluations() >= o_.max_evaluations)
       r_.stop_reason = "max_evaluations";
-    else if (iter >= o_.ipopt_max_iterations)
+    else if (first_ + iter >= o_.ipopt_max_iterations)
       r_.stop_reason = "max_iterations";
     return r_.stop_reason.empty();
   }
@@ -303,7 +305,9 @@ class MembraneNlp final : public Ipopt::TNLP {
   Index nx_;
   HessianPattern pattern_;
   const SplitHinges& split_;
-  Index H_;  // split hinges
+  Index H_;         // split hinges
+  bool curvature_;  // the hard constraints' own curvature in the Hessian
+  Index first_;     // iterations of an earlier attempt (history rows count on)
   std::vector<Constraint> hard_;
   std::vector<const energy::GlobalTerm*> lifted_;
   Index L_ = 0, dense_ = 0;                     // lifted terms; rows with a dense x part (hard and lifted)
@@ -317,13 +321,15 @@ class MembraneNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
+namespace {
+
+// One Ipopt solve from problem.x(), up to o.ipopt_max_iterations counted from `first`.
+Result solve_once(Problem& problem, const Options& o, Monitor& mon, const SplitHinges& split, bool curvature,
+                  Index first) {
   Result r;
   r.constrained = true;
   const std::vector<double> x0 = problem.x();
-  const energy::GlobalTerm* diad = o.kink_continuation ? exact_diad(problem.model()) : nullptr;
-  const SplitHinges split(diad, problem.geometry_at(x0, geometry::kAngles), problem.params().D0);
-  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r, split);
+  Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r, split, curvature, first);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);  // no console output
   app->Options()->SetStringValue("linear_solver", "mumps");                           // the only one Debian's Ipopt has
   app->Options()->SetIntegerValue("mumps_pivot_order",
@@ -334,7 +340,7 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
   app->Options()->SetNumericValue("acceptable_tol", o.gtol);
   app->Options()->SetIntegerValue("acceptable_iter", 0);
-  app->Options()->SetIntegerValue("max_iter", static_cast<int>(o.ipopt_max_iterations));  // ≤ 1e9 by its range
+  app->Options()->SetIntegerValue("max_iter", static_cast<int>(o.ipopt_max_iterations - first));  // ≤ 1e9 by its range
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (split.size()) {
     // The split variables start on their bounds (p or n = 0): pushed in by 1e-2 (Ipopt's default)
@@ -365,6 +371,38 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   }
   r.message = "Ipopt status " + std::to_string(static_cast<int>(status)) + "; constraint violation " +
               std::to_string(r.constraint_violation);
+  return r;
+}
+
+}  // namespace
+
+Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
+  const std::vector<double> x0 = problem.x();
+  const energy::GlobalTerm* diad = o.kink_continuation ? exact_diad(problem.model()) : nullptr;
+  const SplitHinges split(diad, problem.geometry_at(x0, geometry::kAngles), problem.params().D0);
+  // Two attempts. With the A and V constraints' own curvature λ∇²c in the Hessian, Ipopt follows
+  // the constraint surface: every converged run of the extremes matrix but one needed ≤ 139
+  // iterations, and without it the vesicle (springs off, classic) ended at "acceptable"
+  // (‖∇L‖∞ ~ 1e-3). But λ∇²c is indefinite, and where the volume multiplier is large (stiff
+  // bending, kb = 384 ε) Ipopt's inertia correction then shrinks every step: 1000 iterations at
+  // ‖∇L‖∞ ~ 0.03 ε/µm, where without it the same start converges in 15 iterations; the vesicle
+  // without skeleton (nonlinear) stops at "acceptable" with it and converges without it. So the
+  // first attempt, with the curvature, gets 150 iterations; if it does not converge, the second
+  // starts again from the same point without it, for the rest of the budget.
+  constexpr long kCurvedIterations = 150;
+  Options first = o;
+  first.ipopt_max_iterations = std::min(o.ipopt_max_iterations, kCurvedIterations);
+  Result r = solve_once(problem, first, mon, split, true, 0);
+  if (!r.converged && (r.stop_reason == "solver_error" || r.stop_reason == "max_iterations") &&
+      r.iterations < o.ipopt_max_iterations) {
+    const std::string before = r.message;
+    const long used = r.iterations;
+    problem.set_x(x0);
+    r = solve_once(problem, o, mon, split, false, static_cast<Index>(used));
+    r.iterations += used;
+    r.message = "with the constraint curvature: " + before + " after " + std::to_string(used) +
+                " iterations; without it: " + r.message;
+  }
   if (split.size()) {
     char detail[160];
     std::snprintf(detail, sizeof detail, "; |θ| split at every hinge (ΔA′ pushed down); %zu at the corner at the end",
