@@ -210,7 +210,9 @@ class MembraneNlp final : public Ipopt::TNLP {
     if (!x_.empty()) {  // the history row carries the whole energy, lifted terms included
       std::vector<double> g;
       const energy::Evaluation e = problem_.evaluate(x_, g);
-      mon_.record(first_ + iter, mon_.elapsed(), x_, e, g, true);
+      // Ipopt's iterates meet A and V only at convergence; one far off them has no finite penalty
+      // energy (the pure laws' barriers) and no row.
+      if (std::isfinite(e.total)) mon_.record(first_ + iter, mon_.elapsed(), x_, e, g, true);
     }
     if (interrupt_requested())
       r_.stop_reason = "interrupted";
@@ -395,13 +397,18 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   Result r = solve_once(problem, first, mon, split, true, 0);
   if (!r.converged && (r.stop_reason == "solver_error" || r.stop_reason == "max_iterations") &&
       r.iterations < o.ipopt_max_iterations) {
-    const std::string before = r.message;
+    const Result curved = r;
     const long used = r.iterations;
     problem.set_x(x0);
     r = solve_once(problem, o, mon, split, false, static_cast<Index>(used));
-    r.iterations += used;
-    r.message = "with the constraint curvature: " + before + " after " + std::to_string(used) +
-                " iterations; without it: " + r.message;
+    const long total = used + r.iterations;
+    const std::string without = r.message + " (" + r.stop_reason + ")";
+    // Unconverged both times, the first attempt's end is reported: without the curvature Ipopt can
+    // leave the constraint surface far behind (E IV, nonlinear: V past its limit).
+    if (!r.converged) r = curved;
+    r.iterations = total;
+    r.message = "with the constraint curvature: " + curved.message + " after " + std::to_string(used) +
+                " iterations; without it: " + without + (r.converged ? "" : "; the first attempt's end reported");
   }
   if (split.size()) {
     char detail[160];
