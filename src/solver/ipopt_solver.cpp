@@ -382,14 +382,14 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   const std::vector<double> x0 = problem.x();
   const energy::GlobalTerm* diad = o.kink_continuation ? exact_diad(problem.model()) : nullptr;
   const SplitHinges split(diad, problem.geometry_at(x0, geometry::kAngles), problem.params().D0);
-  // Two attempts. With the A and V constraints' own curvature λ∇²c in the Hessian, Ipopt follows
-  // the constraint surface: every converged run of the extremes matrix but one needed ≤ 139
-  // iterations, and without it the vesicle (springs off, classic) ended at "acceptable"
-  // (‖∇L‖∞ ~ 1e-3). But λ∇²c is indefinite, and where the volume multiplier is large (stiff
-  // bending, kb = 384 ε) Ipopt's inertia correction then shrinks every step: 1000 iterations at
-  // ‖∇L‖∞ ~ 0.03 ε/µm, where without it the same start converges in 15 iterations; the vesicle
-  // without skeleton (nonlinear) stops at "acceptable" with it and converges without it. So the
-  // first attempt, with the curvature, gets 150 iterations; if it does not converge, the second
+  // Two attempts. The A and V constraints' own curvature λ∇²c went into the Hessian for vesicle
+  // scenes, which without it ended at "acceptable" (‖∇L‖∞ ~ 1e-3) when it was introduced; with it,
+  // every converged run of the extremes matrix but one needs ≤ 139 iterations. But λ∇²c is
+  // indefinite, and where the volume multiplier is large (stiff bending, kb = 384 ε) Ipopt's inertia
+  // correction then shrinks every step: 1000 iterations at ‖∇L‖∞ ~ 0.03 ε/µm, where without it the
+  // same start converges in 15; the level-3 vesicle without skeleton (nonlinear) stops at
+  // "acceptable" with it and converges without it (383 iterations; the classic one both ways). So
+  // the first attempt, with the curvature, gets 150 iterations; if it does not converge, the second
   // starts again from the same point without it, for the rest of the budget.
   constexpr long kCurvedIterations = 150;
   Options first = o;
