@@ -134,7 +134,7 @@ TEST(SplitHinges, MeasureChangeAndRowsMatchCentralDifferences) {
   // p and n enter linearly: ∂/∂p_k = ∂/∂n_k = D0 l_j, and the rows' −1, +1.
   g.update(x, geometry::kAngles);
   for (int k = 0; k < H; ++k) {
-    EXPECT_DOUBLE_EQ(dp[k], D0 * g.length(split.edges()[k]));
+    EXPECT_DOUBLE_EQ(dp[k], D0 * g.length(k));
     EXPECT_DOUBLE_EQ(dn[k], dp[k]);
     EXPECT_EQ(rows[solver::SplitHinges::kRowEntries * k + 12], -1.0);
     EXPECT_EQ(rows[solver::SplitHinges::kRowEntries * k + 13], 1.0);

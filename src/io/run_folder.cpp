@@ -173,7 +173,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                    {"smoothing_stages_rad", r.kink.smoothing},
                    {"evaluations", r.kink.evaluations},
                    {"rule", r.kink.method == "l1 split"
-                                ? "Ipopt with |θ| = p + n, θ = p − n, p, n ≥ 0 at hinges near the corner: converged "
+                                ? "Ipopt with |θ| = p + n, θ = p − n, p, n ≥ 0 at every hinge: converged "
                                   "when ‖∇L‖∞ of the exact energy ≤ gtol with each corner hinge's multiplier (clamped "
                                   "to the DIAD subgradient bound U′ D0 l) as its subgradient; gradient_inf_norm is "
                                   "‖∇L‖∞ of the split problem"

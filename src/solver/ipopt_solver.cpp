@@ -264,19 +264,10 @@ class MembraneNlp final : public Ipopt::TNLP {
     std::vector<double> change(nx_, 0.0), dp(H_), dn(H_);
     split_.measure_change_gradient(geo, p(z), n(z), change, dp.data(), dn.data());
     for (Index i = 0; i < nx_; ++i) grad[i] -= du * change[i];
-    std::vector<double> rows(static_cast<std::size_t>(SplitHinges::kRowEntries) * H_);
-    split_.row_values(geo, rows.data());
-    std::vector<Index> rr(rows.size()), cc(rows.size());
-    split_.row_pattern(problem_.mesh(), 0, nx_ + L_, nx_ + L_ + H_, rr.data(), cc.data());
-    for (std::size_t e = 0; e < rows.size(); ++e)  // Σ μ_j ∇θ_j out
-      if (cc[e] < nx_) grad[cc[e]] -= lambda[dense_ + rr[e]] * rows[e];
     r_.kink.used = true;
     r_.kink.method = "l1 split";
-    r_.kink.corner_hinges.clear();
-    for (int j : split_.edges())
-      if (std::abs(geo.angle(j)) < geometry::kCornerAngle) r_.kink.corner_hinges.push_back(j);
-    split_.add_corner_subgradient(geo, std::span<const double>(lambda + dense_, H_), du,
-                                  std::span<double>(grad.data(), nx_));
+    r_.kink.corner_hinges = split_.to_exact_residual(geo, std::span<const double>(lambda + dense_, H_), du,
+                                                     std::span<double>(grad.data(), nx_));
     r_.kink.subgradient_residual = inf_norm(grad);
   }
   Index jacobian_entries() const { return dense_ * nx_ + L_ + 2 * H_ + SplitHinges::kRowEntries * H_; }

@@ -91,7 +91,8 @@ void describe_options(Visitor& v) {
             &Options::ipopt_max_iterations, 1, 1000000000);
   v.boolean("solver.kink_continuation",
             "the exact-|θ| kink of DIAD: lbfgs (and ipopt's warm start), when stopped there, minimises "
-            "corner-smoothed twins (w = 1e-3 … 1e-7 rad); ipopt splits |θ| = p + n at hinges near the corner; both "
+            "corner-smoothed twins (w = 1e-3 … 1e-7 rad); ipopt splits |θ| = p + n at every hinge when DIAD pushes ΔA′ "
+            "down; both "
             "stop on the subgradient rule (docs/model.md §6)",
             &Options::kink_continuation);
   v.integer("solver.target_stages",

@@ -39,7 +39,7 @@ struct HistoryRow {
 
 /// How a run that met the exact |θ| kink of the DIAD term ended (solver/kink_continuation.h).
 struct KinkStop {
-  bool used = false;                // the corner continuation ran, or Ipopt held corner hinges flat
+  bool used = false;                // the corner continuation ran, or Ipopt split |θ|
   std::string method;               // "corner smoothing" (lbfgs) | "l1 split" (Ipopt)
   std::vector<int> corner_hinges;   // edges with |θ| < 1e-5 rad at the end
   double subgradient_residual = 0;  // ‖∇U‖∞ with the best subgradient at those hinges (ε/µm)

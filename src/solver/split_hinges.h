@@ -31,20 +31,19 @@ namespace rbc::solver {
 class SplitHinges {
  public:
   SplitHinges() = default;
-  /// Every hinge of g, for the exact-|θ| DIAD term `diad` when it pushes ΔA′ down at g; none
-  /// when `diad` is null or U′ ≤ 0.
+  /// Every hinge of g (hinge k is edge k), for the exact-|θ| DIAD term `diad` when it pushes ΔA′
+  /// down at g; none when `diad` is null or U′ ≤ 0.
   SplitHinges(const energy::GlobalTerm* diad, const geometry::Geometry& g, double D0);
 
-  int size() const { return static_cast<int>(edges_.size()); }
-  const std::vector<int>& edges() const { return edges_; }
+  int size() const { return size_; }
   /// Whether `t` is the global term whose measure the split hinges change.
-  bool splits(const energy::GlobalTerm* t) const { return t && t == diad_ && !edges_.empty(); }
+  bool splits(const energy::GlobalTerm* t) const { return t && t == diad_ && size_ > 0; }
   /// p_j = max(θ_j, 0), n_j = max(−θ_j, 0) at g: the split of the start.
   void start(const geometry::Geometry& g, double* p, double* n) const;
 
   /// D0 Σ l_j (p_j + n_j − |θ_j|): what the split changes in ΔA′.
   double measure_change(const geometry::Geometry& g, const double* p, const double* n) const;
-  /// Its gradient: into the coordinates' part gx and the p, n parts (dp[k] = dn[k] = D0 l_j).
+  /// Its gradient: added into the coordinates' part gx, and the p, n parts (dp[j] = dn[j] = D0 l_j).
   void measure_change_gradient(const geometry::Geometry& g, const double* p, const double* n, std::span<double> gx,
                                double* dp, double* dn) const;
 
@@ -54,16 +53,17 @@ class SplitHinges {
   void row_values(const geometry::Geometry& g, double* values) const;
   void row_residuals(const geometry::Geometry& g, const double* p, const double* n, double* out) const;
 
-  /// Adds to an exact-energy gradient (which carries U′ ∇ΔA′ with sign(θ_j)) the correction
-  /// (clamp(μ_j, ±b_j) − b_j sign θ_j) ∇θ_j, b_j = U′ D0 l_j, at the hinges at the corner (|θ_j| <
-  /// kCornerAngle); returns their number. The result's ‖·‖∞ is the subgradient residual.
-  int add_corner_subgradient(const geometry::Geometry& g, std::span<const double> mu, double du,
-                             std::span<double> grad) const;
+  /// Turns ∇L of the split problem, with the split's change of ΔA′ already taken out (so that it
+  /// carries U′ ∇ΔA′ with sign θ_j), into the exact energy's: takes the rows' μ_j ∇θ_j out and, at
+  /// the hinges at the corner (|θ_j| < kCornerAngle), puts (clamp(μ_j, ±b_j) − b_j sign θ_j) ∇θ_j
+  /// in, b_j = U′ D0 l_j. Returns those corner hinges. The result's ‖·‖∞ is the subgradient residual.
+  std::vector<int> to_exact_residual(const geometry::Geometry& g, std::span<const double> mu, double du,
+                                     std::span<double> grad) const;
 
  private:
   const energy::GlobalTerm* diad_ = nullptr;
   double D0_ = 0;
-  std::vector<int> edges_;
+  int size_ = 0;
 };
 
 }  // namespace rbc::solver
