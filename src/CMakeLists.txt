@@ -3,6 +3,9 @@ add_library(rbc_core STATIC
   mesh/tri_mesh.cpp
   mesh/shapes.cpp
   mesh/mesh_io.cpp
+  mesh/mesh_quality.cpp
+  mesh/equiangulation.cpp
+  mesh/tangential_relaxation.cpp
   util/atomic_file.cpp
   util/units.cpp
   util/share_dir.cpp
@@ -16,6 +19,7 @@ add_library(rbc_core STATIC
   energy/law.cpp
   energy/parameters.cpp
   energy/registry.cpp
+  energy/vertex_bending.cpp
   energy/load_patches.cpp
   energy/model.cpp
   energy/gradient_check.cpp
@@ -105,7 +109,7 @@ endif()
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/kink_continuation.cpp solver/verlet.cpp
+add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp
             solver/nlopt_lbfgs.cpp solver/split_hinges.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)
 

@@ -23,4 +23,13 @@ PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_overrid
   return p;
 }
 
+void adopt_result_mesh(PreparedScene& p, const solver::Result& r) {
+  if (r.faces.empty()) return;
+  p.model.reset();  // it refers to the mesh replaced below
+  mesh::Surface& ref = p.meshes->reference;
+  ref.mesh = mesh::TriMesh(ref.mesh.num_vertices(), r.faces, "the regularised mesh");
+  ref.x = r.x;
+  p.model = std::make_unique<energy::Model>(ref.mesh, ref.x, p.scene.model, /*continued=*/true);
+}
+
 }  // namespace rbc::app

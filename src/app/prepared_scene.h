@@ -8,6 +8,7 @@
 #include "config/scene.h"
 #include "config/scene_mesh.h"
 #include "energy/model.h"
+#include "solver/solver.h"
 
 namespace rbc::app {
 
@@ -19,5 +20,10 @@ struct PreparedScene {
 
 /// Throws InputError naming the scene file when the start lies outside a barrier limit.
 PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_override = "");
+
+/// After a regularised fluid run that flipped edges (solver::Result::faces non-empty): the
+/// scene's mesh becomes that connectivity and the model is rebuilt on it, so that everything
+/// written afterwards describes the mesh the result lives on.
+void adopt_result_mesh(PreparedScene& p, const solver::Result& r);
 
 }  // namespace rbc::app

@@ -124,6 +124,7 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   ProgressLine progress(a.quiet, a.verbose);
   hooks.progress = std::ref(progress);
   ex.result = solver::solve(*ex.p.model, ex.p.meshes->start, o, hooks);
+  adopt_result_mesh(ex.p, ex.result);
   return ex;
 }
 

@@ -339,6 +339,11 @@ const std::vector<Entry>& schema() {
                              "bending reading (docs/model.md §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
+        word("model.bending_discretisation",
+             "bending on edges ([T]'s dihedral form) or on vertices (Jülicher's, converges to Helfrich's energy; "
+             "classic law only); auto: dihedral with an in-plane term (spring or local_area), vertex without "
+             "(docs/model.md §4.2)",
+             REF(bending_discretisation), {"auto", "dihedral", "vertex"}),
         choice<AdeKhat>(
             "model.ade_khat",
             "ADE coefficients k̂ (docs/model.md §10): fixed at the limits of the reference targets ade_khat_dA0* "
@@ -390,6 +395,10 @@ const std::vector<Entry>& schema() {
             std::string(i.target.key), std::string(i.target.doc),
             i.target.dim, [m](Scene & s) -> auto& { return s.model.*m; }, -big, big));
       }
+    v.push_back(real("targets.reduced_volume",
+                     "target reduced volume v = V0/(4π/3 R0³), R0 = √(A0/4π): sets V0 from A0 (give V0 or this, not "
+                     "both; 0: V0 is the target)",
+                     Dim::None, REF(target_reduced_volume), 0, 1));
     v.push_back(real("spring.x0", "classic WLC–POW: l0/lmax", Dim::None, REF(model.wlc_x0), 0, 1, true));
     v.push_back(integer("spring.q", "classic WLC–POW: exponent of the power-law repulsion", REF(model.pow_q), 1, 8));
     // The load's geometry (docs/model.md §12); its force is the registry's load.force. Naming any
@@ -518,6 +527,21 @@ Scene read_table(toml::table& t, Context& c) {
     energy::LawKind law;
     energy::law_from_word(i, s.terms[static_cast<int>(i.property)], s.form, law);  // the schema checked the word
     s.model.set_law(i.property, law);
+  }
+  // auto: a fluid membrane (no springs, no local area) gets the bending that converges; an RBC
+  // scene keeps [T]'s. Resolved here, so that a run's config.toml names the one used.
+  if (s.bending_discretisation == "auto")
+    s.bending_discretisation =
+        s.model.on(energy::Property::Spring) || s.model.on(energy::Property::LocalArea) ? "dihedral" : "vertex";
+  s.model.bending_discretisation = s.bending_discretisation == "vertex" ? energy::BendingDiscretisation::Vertex
+                                                                        : energy::BendingDiscretisation::Dihedral;
+  if (s.target_reduced_volume > 0) {
+    const double R0 = std::sqrt(s.model.A0 / (4 * M_PI)),
+                 V0 = s.target_reduced_volume * 4.0 / 3.0 * M_PI * R0 * R0 * R0;
+    // A resolved config.toml carries both, consistent; a V0 of its own is a second target.
+    if (const toml::node* v0 = find(t, "targets.V0"); v0 && std::abs(s.model.V0 - V0) > 1e-9 * V0)
+      c.fail("targets.V0", v0, "give targets.V0 or targets.reduced_volume, not both");
+    s.model.V0 = V0;
   }
   bool any_on = false;
   for (const energy::PropertyInfo& i : energy::properties()) any_on |= s.model.on(i.property);

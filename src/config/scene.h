@@ -43,6 +43,8 @@ struct Scene {
   // As written: on | off | classic | nonlinear | a law's name (resolved into model.law).
   std::array<std::string, energy::kPropertyCount> terms = default_terms();
   energy::TermForm form = energy::TermForm::Nonlinear;  // what "on" means
+  std::string bending_discretisation = "auto";          // auto | dihedral | vertex (resolved into model)
+  double target_reduced_volume = 0;                     // > 0: V0 follows from A0 (targets.reduced_volume)
   solver::Options solver;
   std::string output_dir;  // empty: out/<name>
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "geometry/geometry.h"
@@ -33,15 +34,18 @@ struct AdjointSink {
   }
 };
 
-/// The gradient of one element's δ with respect to its (at most four) vertices.
+/// The gradient of one element's δ with respect to its vertices: four for a hinge, a vertex and its
+/// 1-ring for the vertex bending (vertex_bending.h).
 struct LocalGradient {
+  static constexpr int kCapacity = 32;
   int count = 0;
-  int vertex[4];
-  double value[12];
+  int vertex[kCapacity];
+  double value[3 * kCapacity];
   void add(int v, const double* g3, double c) {
     int k = 0;
     while (k < count && vertex[k] != v) ++k;
     if (k == count) {
+      if (count == kCapacity) throw std::length_error("a vertex with more than 31 neighbours");
       vertex[count++] = v;
       value[3 * k] = value[3 * k + 1] = value[3 * k + 2] = 0;
     }

@@ -82,6 +82,11 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
   need(p.a0 > 0, "model.a0", "representative triangle area a0 must be > 0");
   need(p.continuation > 0.5 && p.continuation < 1, "model.continuation",
        "continuation fraction must lie in (0.5, 1), got " + v(p.continuation));
+  need(p.bending_discretisation == BendingDiscretisation::Dihedral || p.law_of(Property::Bending) == LawKind::Off ||
+           p.law_of(Property::Bending) == LawKind::Quadratic,
+       "terms.bending",
+       "the vertex bending discretisation (model.bending_discretisation = \"vertex\") has the classic (Helfrich) law "
+       "only: set terms.bending = \"classic\"");
   need(p.diad_smoothing >= 0, "model.diad_smoothing", "DIAD smoothing must be >= 0");
   need(p.wlc_x0 > 0 && p.wlc_x0 < 1, "spring.x0", "WLC x0 = l0/lmax must lie in (0, 1)");
   need(p.pow_q >= 1, "spring.q", "POW exponent q must be >= 1");

@@ -22,6 +22,9 @@ std::string_view property_key(Property p);
 enum class TermForm { Classic, Nonlinear };
 enum class References { StressFree, Uniform };  // per-element l0_j, a0_t from the SFS, or l0, a0 for all
 enum class BendingScale { TwoPi, Pi };          // docs/model.md §4.2: m_c = 2π l0/a0s, or π l0/a0s with 4× classic
+// docs/model.md §4.2: [T]'s per-edge dihedral bending, or the per-vertex (Jülicher) form whose
+// energy converges to Helfrich's (κ/2)∫(2H − c0)² dA under refinement.
+enum class BendingDiscretisation { Dihedral, Vertex };
 // docs/model.md §10: ADE k̂ fixed at the limits of reference targets (by default the discocyte's),
 // from the stage's own (Eq. 28), or the hybrid: DDAD the stage's, DIAD the reference's.
 enum class AdeKhat { Fixed, PerStage, Hybrid };
@@ -35,6 +38,7 @@ struct ModelParams {
   int n = 2;  // power n̂ of the nonlinear law
   References references = References::StressFree;
   BendingScale bending_scale = BendingScale::TwoPi;
+  BendingDiscretisation bending_discretisation = BendingDiscretisation::Dihedral;
   AdeKhat ade_khat = AdeKhat::Fixed;
   double ade_khat_dA0 = 0.17, ade_khat_dA0_prime = 0.259;  // reference targets k̂ is fixed at (D's)
 

@@ -5,6 +5,7 @@
 
 #include "energy/load_patches.h"
 #include "energy/term_templates.h"
+#include "energy/vertex_bending.h"
 
 namespace rbc::energy {
 namespace {
@@ -69,6 +70,9 @@ std::unique_ptr<Term> local_area(const ModelParams& p, const Geometry& ref, LawK
 }
 
 std::unique_ptr<Term> bending(const ModelParams& p, const Geometry& ref, LawKind k, bool continued) {
+  // The vertex form has the quadratic (Helfrich) law only: validate() refuses any other.
+  if (p.bending_discretisation == BendingDiscretisation::Vertex)
+    return std::make_unique<VertexBending>(ref.mesh(), p.kb, p.m0);
   const int edges = ref.mesh().num_edges();
   if (k == LawKind::Barrier)
     return std::make_unique<ElementTermOf<EdgeCurvature>>(

@@ -1,5 +1,6 @@
 #include "io/checkpoint_file.h"
 
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -32,12 +33,19 @@ void write_checkpoint(const std::string& path, const solver::Checkpoint& c, int 
                                  {"x", c.x.size()},
                                  {"v", c.v.size()},
                                  {"x_previous", c.x_previous.size()},
+                                 {"faces", c.faces.size()},
                                  {"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
                                  {"units", "µm, τ; doubles little-endian"}};
   std::string out = std::string(kMagic) + "\n" + header.dump() + "\n";
   append(out, c.x);
   append(out, c.v);
   append(out, c.x_previous);
+  // A regularised fluid run's connectivity (int32 triples), when it is no longer the scene's.
+  for (const mesh::Face& f : c.faces)
+    for (int v : f) {
+      const std::int32_t i = v;
+      out.append(reinterpret_cast<const char*>(&i), sizeof i);
+    }
   write_file_atomic(path, out);
 }
 
@@ -71,6 +79,15 @@ solver::Checkpoint read_checkpoint(const std::string& path, int vertices) {
       if (!in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double))))
         throw InputError(located(path, 0, "checkpoint is truncated"));
     }
+    c.faces.resize(h.value("faces", std::size_t{0}));
+    for (mesh::Face& f : c.faces)
+      for (int& v : f) {
+        std::int32_t i;
+        if (!in.read(reinterpret_cast<char*>(&i), sizeof i))
+          throw InputError(located(path, 0, "checkpoint is truncated"));
+        if (i < 0 || i >= vertices) throw InputError(located(path, 0, "checkpoint face index out of range"));
+        v = i;
+      }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(located(path, 2, std::string("bad checkpoint header: ") + e.what()));
   }

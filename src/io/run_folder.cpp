@@ -11,6 +11,7 @@
 #include "energy/measures.h"
 #include "mesh/cgal_tools.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_quality.h"
 #include "util/atomic_file.h"
 #include "util/share_dir.h"
 #include "util/version.h"
@@ -165,6 +166,18 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                         {"energy", energy},
                         {"measures", measures_json(m)}};
   if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
+  const mesh::MeshQuality q = mesh::mesh_quality(model.mesh(), r.x);
+  out["mesh_quality"] = {{"min_angle_deg", q.min_angle}, {"max_angle_deg", q.max_angle}, {"worst_face", q.worst_face}};
+  if (r.regularisation.used)  // docs/model.md §13: fluid membranes
+    out["regularisation"] = {{"cycles", r.regularisation.cycles},
+                             {"min_angle_start_deg", r.regularisation.min_angle_start},
+                             {"min_angle_end_deg", r.regularisation.min_angle_end},
+                             {"edge_flips", r.regularisation.flips},
+                             {"relaxations_min_angle_before_after_deg", r.regularisation.relaxations}};
+  for (std::size_t i = 0; i < model.terms().size(); ++i)
+    if (model.terms()[i]->property() == energy::Property::Bending)  // in units of a sphere's Helfrich energy
+      out["bending"] = {{"discretisation", s.bending_discretisation},
+                        {"energy_over_8pi_kb", finite_or_null(r.per_term.at(i) / (8 * M_PI * s.model.kb))}};
   if (r.kink.used)  // docs/model.md §6: the stop rule at the |θ| kink
     out["kink"] = {{"corner_hinges", r.kink.corner_hinges},
                    {"corner_threshold_rad", geometry::kCornerAngle},

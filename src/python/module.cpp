@@ -2,6 +2,7 @@
 // the command line (a scene is read by config::load_scene, solved through app::prepare_scene and
 // solver::solve, and summarised by io::summary_json), so the two never disagree.
 #include <pybind11/stl.h>
+#include <optional>
 
 #include <map>
 
@@ -19,6 +20,15 @@
 namespace rbc::python {
 namespace {
 
+// The faces of a mesh as an M×3 array of vertex indices.
+py::array_t<int> faces_array(const mesh::TriMesh& m) {
+  py::array_t<int> faces({py::ssize_t{m.num_faces()}, py::ssize_t{3}});
+  auto f = faces.mutable_unchecked<2>();
+  for (int t = 0; t < m.num_faces(); ++t)
+    for (int k = 0; k < 3; ++k) f(t, k) = m.faces()[t][k];
+  return faces;
+}
+
 // A scene ready to evaluate and solve; the pure-law model (what `rbcshape energy` reports
 // unless --continued) is made on first use.
 class Scene {
@@ -29,14 +39,7 @@ class Scene {
   const std::vector<double>& start() const { return p_.meshes->start; }
   app::PreparedScene& prepared() { return p_; }
 
-  py::tuple mesh() const {
-    const mesh::TriMesh& m = p_.meshes->reference.mesh;
-    py::array_t<int> faces({py::ssize_t{m.num_faces()}, py::ssize_t{3}});
-    auto f = faces.mutable_unchecked<2>();
-    for (int t = 0; t < m.num_faces(); ++t)
-      for (int k = 0; k < 3; ++k) f(t, k) = m.faces()[t][k];
-    return py::make_tuple(vertices_array(start()), faces);
-  }
+  py::tuple mesh() const { return py::make_tuple(vertices_array(start()), faces_array(p_.meshes->reference.mesh)); }
 
   py::tuple energy(const py::object& x_in, bool continued) {
     const std::vector<double> x = coordinates(x_in);
@@ -129,14 +132,24 @@ py::object run(Scene& scene, const py::object& method, const py::object& out) {
   }
   solver::Result r;
   nlohmann::json summary;
+  // A regularised fluid run may end on flipped edges: its result is described on a model of that
+  // mesh, and the scene keeps its own for the next run.
+  std::optional<mesh::TriMesh> flipped;
+  std::optional<energy::Model> flipped_model;
+  energy::Model* model = p.model.get();
   {
     py::gil_scoped_release free_python;
     r = solver::solve(*p.model, p.meshes->start, p.scene.solver, hooks);
-    summary = dir.empty() ? io::summary_json(p.scene, *p.model, r) : io::write_run(dir, p.scene, *p.model, r, true);
+    if (!r.faces.empty()) {
+      flipped.emplace(p.model->mesh().num_vertices(), r.faces);
+      model = &flipped_model.emplace(*flipped, r.x, p.scene.model, true);
+    }
+    summary = dir.empty() ? io::summary_json(p.scene, *model, r) : io::write_run(dir, p.scene, *model, r, true);
   }
   py::dict d = to_python(summary);
   d["vertices"] = vertices_array(r.x);
-  d["history"] = history_columns(r, *p.model);
+  d["faces"] = faces_array(model->mesh());
+  d["history"] = history_columns(r, *model);
   return d;
 }
 

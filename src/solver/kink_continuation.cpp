@@ -73,7 +73,7 @@ Result continue_through_kink(Problem& problem, const Options& o, const Hooks& ou
     problem.swap_model(smoothed);
     smoothing.push_back(w);
     // Each stage continues the iteration count; the curvature memory starts afresh (the energy changed).
-    Checkpoint from{"lbfgs", r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous};
+    Checkpoint from{"lbfgs", r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous, {}};
     Hooks hooks;
     hooks.checkpoint = outer.checkpoint;  // a resumed run stalls again and comes back here
     hooks.resume = &from;

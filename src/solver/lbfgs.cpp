@@ -3,6 +3,7 @@
 #include <cmath>
 #include <deque>
 
+#include "mesh/mesh_quality.h"
 #include "solver/preconditioner.h"
 
 namespace rbc::solver {
@@ -58,7 +59,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   double step_cap = max_step;
   bool restarted = false;  // the line search of this iteration already failed once
   std::deque<Pair> mem;
-  auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous}; };
+  auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous, {}}; };
   // Stall: U falls by less than 1e-5 (relative to the membrane's energy, not a load's) over 200
   // iterations while ‖∇U‖∞ stays above 1000·gtol and does not fall tenfold: the signature of the
   // non-smooth |θ| trap of the DIAD term (docs/model.md §6), where the gradient stays at ~100 ε/µm.
@@ -85,15 +86,26 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       }
       window_start = e.total, window_gradient = gnorm;
     }
+    // A fluid membrane's triangles may collapse (nothing in its energy holds them): the
+    // regulariser (regularisation.h) wants the iterate back before they do.
+    if (o.min_angle_floor > 0 && iter > first && iter % 10 == 0 &&
+        mesh::mesh_quality(problem.mesh(), x).min_angle < o.min_angle_floor) {
+      r.stop_reason = "mesh_quality";
+      break;
+    }
     if (iter > 0 && iter % o.precondition_every == 0) {
       P.rebuild(x);
       ++r.factorizations;
     }
+    // Under a normal frame the step is projected too: the L-BFGS update of H0 = Π P⁻¹ Π (Π the
+    // projection), since g and every pair already lie in its range.
     direction(mem, P, g, d);
+    problem.project(d);
     double gd = dot(g, d);
     if (!(gd < 0)) {  // not a descent direction: forget the curvature pairs
       mem.clear();
       direction(mem, P, g, d);
+      problem.project(d);
       gd = dot(g, d);
     }
     // Weak-Wolfe bracketing line search; an approximate-Wolfe step is accepted when the change

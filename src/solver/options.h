@@ -15,6 +15,9 @@ enum class Method { Lbfgs, Nlopt, Ipopt, Verlet };
 /// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
 /// 3·#V Gauss–Newton matrix.
 enum class PreconditionerKind { Vertex, Full };
+/// Tangential mesh regularisation between minimisation cycles (regularisation.h): auto = on for a
+/// fluid membrane (no spring, no local-area term), off with a skeleton.
+enum class Regularise { Auto, On, Off };
 
 struct Options {
   Method method = Method::Lbfgs;
@@ -32,6 +35,8 @@ struct Options {
   int stall_iterations = 200;        // lbfgs: the stall test's window (set by the solver, not a config key)
   bool line_search_restart = true;   // lbfgs: retry a failed line search once (set by the solver, not a config key)
   int target_stages = -1;            // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
+  Regularise regularise = Regularise::Auto;
+  double min_angle_floor = 0;  // lbfgs: stop ("mesh_quality") below this angle, degrees (set by the solver only)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 
   /// History rows every this many iterations (verlet: steps, whose rows would otherwise dominate).
@@ -42,6 +47,8 @@ inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {
     {"lbfgs", Method::Lbfgs}, {"nlopt", Method::Nlopt}, {"ipopt", Method::Ipopt}, {"verlet", Method::Verlet}};
 inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
     {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
+inline constexpr std::pair<std::string_view, Regularise> kRegulariseNames[] = {
+    {"auto", Regularise::Auto}, {"on", Regularise::On}, {"off", Regularise::Off}};
 
 inline std::string_view method_name(Method m) {
   for (const auto& [name, value] : kMethodNames)
@@ -99,6 +106,10 @@ void describe_options(Visitor& v) {
             "lbfgs: reach V0, dA0, dA0_prime through this many intermediate targets (-1: auto, staged only for starts "
             "far from the stress-free reference, <= 15 % in V and 25 % in dA0, dA0_prime per stage; 0: never)",
             &Options::target_stages, -1, 100);
+  v.choice("solver.regularise",
+           "fluid membranes: between lbfgs cycles, move vertices along the surface (vertex averaging) whenever "
+           "the smallest triangle angle falls below 20 degrees (auto: on when neither spring nor local_area is on)",
+           &Options::regularise, kRegulariseNames);
   v.real("dynamics.dt", "verlet time step", Dim::Time, &Options::dt, 0, big, true);
   v.real("dynamics.mass", "verlet particle mass", Dim::Mass, &Options::mass, 0, big, true);
   v.real("dynamics.damping", "verlet drag coefficient μ (docs/model.md §7)", Dim::Damping, &Options::damping, 0, big);

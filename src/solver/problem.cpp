@@ -28,11 +28,26 @@ const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vect
   }
   ++evaluations_;
   last_ = model_->evaluate_masked(x, grad, mask);
+  project(grad);
   last_x_.assign(x.begin(), x.end());
   last_grad_ = grad;
   last_mask_ = mask;
   have_last_ = true;
   return last_;
+}
+
+void Problem::set_normal_frame(std::vector<double> normals) {
+  normals_ = std::move(normals);
+  have_last_ = false;  // the cached gradient was projected differently
+}
+
+void Problem::project(std::vector<double>& v) const {
+  if (normals_.empty()) return;
+  for (std::size_t i = 0; i < v.size(); i += 3) {
+    const double* n = &normals_[i];
+    const double c = n[0] * v[i] + n[1] * v[i + 1] + n[2] * v[i + 2];
+    for (int k = 0; k < 3; ++k) v[i + k] = c * n[k];
+  }
 }
 
 const geometry::Geometry& Problem::geometry_at(std::span<const double> x, unsigned needs) {

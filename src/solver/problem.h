@@ -37,6 +37,13 @@ class Problem {
   /// U at x over the terms in `mask` (bit i: model().terms()[i]) and ∇U into grad (resized to
   /// 3·#V). Counted, except a repeat of the last evaluation, which is returned as it was.
   const energy::Evaluation& evaluate(std::span<const double> x, std::vector<double>& grad, unsigned mask = ~0u);
+  /// Restricts every vertex to move along a fixed unit normal (3·#V; empty: free again): from
+  /// then on evaluate() returns the gradient's normal components n_v (n_v·∇_v U) and project()
+  /// maps a step onto them. This is the problem a fluid membrane's cycles minimise
+  /// (regularisation.h): its energy has no tangential stiffness, so tangential steps only drift.
+  void set_normal_frame(std::vector<double> normals);
+  /// v_v ← n_v (n_v·v_v) under a normal frame; unchanged without one.
+  void project(std::vector<double>& v) const;
   long evaluations() const { return evaluations_; }
   /// Counts evaluations made on another problem (a target stage, a resumed run's past) into this one.
   void add_evaluations(long n) { evaluations_ += n; }
@@ -76,7 +83,8 @@ class Problem {
   unsigned last_mask_ = 0;
   bool have_last_ = false;
   energy::Evaluation last_;
-  geometry::Geometry geom_;  // for points the model's own geometry is not at
+  std::vector<double> normals_;  // the normal frame, if any
+  geometry::Geometry geom_;      // for points the model's own geometry is not at
   std::vector<std::unique_ptr<energy::GlobalMeasure>> measures_;
 };
 

@@ -5,12 +5,17 @@
 #include "solver/kink_continuation.h"
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
+#include "solver/regularisation.h"
 #include "solver/target_staging.h"
 #include "solver/verlet.h"
 
 namespace rbc::solver {
 
 Result solve(energy::Model& continued, const std::vector<double>& x0, const Options& o, const Hooks& hooks) {
+  // A fluid membrane has no barriers to stage around and no skeleton to hold its mesh: lbfgs
+  // cycles with regularisation between them are the whole run (and Ipopt's warm start).
+  if ((o.method == Method::Lbfgs || o.method == Method::Ipopt) && regularise(continued, o))
+    return solve_regularised(continued, x0, o, hooks);
   // Line searches run on the continued laws; the dynamics and Ipopt on the pure ones, where a step
   // past a limit is cut back (Verlet halves Δt; Ipopt treats +inf as an evaluation error).
   std::optional<energy::Model> pure;
@@ -95,7 +100,7 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   r.method = o.method;
   mon.finish(r);
   const std::string name(method_name(o.method));
-  if (r.final_state.x.empty()) r.final_state = Checkpoint{name, r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous};
+  if (r.final_state.x.empty()) r.final_state = Checkpoint{name, r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous, {}};
   r.final_state.method = name;
   r.final_state.evaluations = r.evaluations;
   if (hooks.checkpoint) hooks.checkpoint(r.final_state);

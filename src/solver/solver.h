@@ -23,6 +23,7 @@ struct Checkpoint {
   int good_steps = 0;                    // verlet: good steps since Δt last changed
   double t_window = 0;                   // verlet: time at the start of the stuck-at-limit window
   std::vector<double> x, v, x_previous;  // v: verlet velocities
+  std::vector<mesh::Face> faces;         // regularised fluid runs: the connectivity x is on (empty: the scene's)
 };
 using CheckpointSink = std::function<void(const Checkpoint&)>;
 
@@ -47,6 +48,15 @@ struct KinkStop {
   long evaluations = 0;             // spent in the stages
 };
 
+/// What the fluid-membrane regulariser did (solver/regularisation.h).
+struct Regularisation {
+  bool used = false;
+  int cycles = 0;                                      // lbfgs cycles (relaxations + 1)
+  double min_angle_start = 0, min_angle_end = 0;       // smallest triangle angle (degrees)
+  int flips = 0;                                       // edges flipped in all
+  std::vector<std::pair<double, double>> relaxations;  // smallest angle before and after each
+};
+
 struct Result {
   std::vector<double> x, x_previous;  // final iterate and the one before (for §8's relative changes)
   bool converged = false;
@@ -66,6 +76,8 @@ struct Result {
   bool constrained = false;  // ipopt: gnorm_inf is ‖∇f + Jᵀλ‖∞, A (and V, ΔA) held exactly
   KinkStop kink;             // converged by the subgradient rule at a kink (then gnorm_inf is the raw ‖∇U‖∞)
   double constraint_violation = 0;
+  Regularisation regularisation;
+  std::vector<mesh::Face> faces;  // the connectivity x lives on, when the regulariser changed it (else empty)
 };
 
 /// Called with each recorded history row (progress display).

@@ -23,7 +23,7 @@ Result verlet(Problem& problem, const Options& o, const Hooks& hooks, Monitor& m
   }
   energy::Evaluation e = problem.evaluate(x, g);
   auto state = [&] {
-    return Checkpoint{"verlet", step, problem.evaluations(), t, dt, good, t_window, x, v, r.x_previous};
+    return Checkpoint{"verlet", step, problem.evaluations(), t, dt, good, t_window, x, v, r.x_previous, {}};
   };
   std::string limited_term;
   if (!hooks.resume) mon.record(step, t, x, e, g, true);  // a resumed run's first row is already written

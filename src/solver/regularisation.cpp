@@ -1,0 +1,123 @@
+#include "solver/regularisation.h"
+
+#include <chrono>
+#include <memory>
+
+#include "mesh/equiangulation.h"
+#include "mesh/mesh_quality.h"
+#include "mesh/tangential_relaxation.h"
+#include "solver/ipopt_solver.h"
+#include "solver/lbfgs.h"
+
+namespace rbc::solver {
+namespace {
+
+// Vertex-averaging sweeps per regularisation, and cycles before giving up (docs/results/vesicles.md).
+constexpr int kSweeps = 5;
+constexpr int kMaxCycles = 100;
+
+double min_angle(const mesh::TriMesh& m, const std::vector<double>& x) {
+  return mesh::mesh_quality(m, x).min_angle;
+}
+
+// One minimiser run on its own model of `mesh`, counted on from `evaluations` and appended to
+// `all` (history, iterations).
+Result run_on(const mesh::TriMesh& mesh, const energy::ModelParams& params, const std::vector<double>& x, Method m,
+              const Options& o, const Hooks& hooks, Result& all) {
+  energy::Model continued(mesh, x, params, true);
+  std::optional<energy::Model> pure;
+  if (m == Method::Ipopt) pure.emplace(continued.with_continuation(false));
+  Problem problem(pure ? *pure : continued, x);
+  problem.add_evaluations(all.evaluations);
+  if (m == Method::Lbfgs) problem.set_normal_frame(mesh::vertex_normals(mesh, x));
+  Monitor mon(problem, o, hooks.progress);
+  Result r = m == Method::Ipopt ? ipopt(problem, o, mon) : lbfgs(problem, o, hooks, mon);
+  mon.finish(r);
+  all.evaluations = r.evaluations;
+  all.iterations += r.iterations;
+  all.factorizations += r.factorizations;
+  all.line_search_restarts += r.line_search_restarts;
+  all.history.insert(all.history.end(), r.history.begin(), r.history.end());
+  return r;
+}
+
+}  // namespace
+
+bool regularise(const energy::Model& model, const Options& o) {
+  if (o.regularise != Regularise::Auto) return o.regularise == Regularise::On;
+  return !model.params().on(energy::Property::Spring) && !model.params().on(energy::Property::LocalArea);
+}
+
+Result solve_regularised(const energy::Model& model, const std::vector<double>& x0, const Options& o,
+                         const Hooks& hooks) {
+  const auto start = std::chrono::steady_clock::now();
+  const int nv = model.mesh().num_vertices();
+  std::vector<mesh::Face> faces = model.mesh().faces();
+  std::vector<double> x = x0;
+  if (hooks.resume) {
+    x = hooks.resume->x;
+    if (!hooks.resume->faces.empty()) faces = hooks.resume->faces;
+  }
+  auto mesh = std::make_unique<mesh::TriMesh>(nv, faces);
+  Options cycle = o;
+  cycle.min_angle_floor = kMinAngle;
+  Hooks later = hooks;
+  later.resume = nullptr;  // only the first cycle continues a checkpoint
+  if (hooks.checkpoint)    // a checkpoint names the connectivity its x is on
+    later.checkpoint = [&hooks, &faces](const Checkpoint& c) {
+      Checkpoint k = c;
+      k.faces = faces;
+      hooks.checkpoint(k);
+    };
+  Result all, r;
+  Regularisation report;
+  report.used = true;
+  report.min_angle_start = min_angle(*mesh, x);
+  for (int c = 1;; ++c) {
+    Hooks h = later;
+    h.resume = c == 1 ? hooks.resume : nullptr;
+    r = run_on(*mesh, model.params(), x, Method::Lbfgs, cycle, h, all);
+    report.cycles = c;
+    // The angle is watched every few iterations only: a converged iterate is checked again.
+    const double end_angle = min_angle(*mesh, r.x);
+    if (r.converged && end_angle < kMinAngle) r.converged = false, r.stop_reason = "mesh_quality";
+    // A cycle also ends when its frame has gone stale: normals fixed at its start no longer
+    // point across the surface after a large change of shape, and progress stalls.
+    const bool renew = r.stop_reason == "mesh_quality" || r.stop_reason == "stalled" || r.stop_reason == "line_search";
+    if (!renew || c == kMaxCycles) break;
+    x = r.x;
+    report.flips += mesh::equiangulate(nv, faces, x);
+    mesh = std::make_unique<mesh::TriMesh>(nv, faces);
+    mesh::relax_tangentially(*mesh, x, kSweeps);
+    report.flips += mesh::equiangulate(nv, faces, x);
+    mesh = std::make_unique<mesh::TriMesh>(nv, faces);
+    report.relaxations.push_back({end_angle, min_angle(*mesh, x)});
+  }
+  std::string note;
+  if (o.method == Method::Ipopt && r.converged) {
+    note = "lbfgs cycles: " + std::to_string(all.evaluations) + " evaluations (converged); ";
+    r = run_on(*mesh, model.params(), r.x, Method::Ipopt, o, later, all);
+  }
+  report.min_angle_end = min_angle(*mesh, r.x);
+  if (r.stop_reason == "mesh_quality")
+    note += "the smallest triangle angle fell below " + std::to_string(static_cast<int>(kMinAngle)) +
+            " degrees in each of " + std::to_string(report.cycles) +
+            " cycles of minimisation, edge flips and vertex averaging (smallest angle now " +
+            std::to_string(report.min_angle_end) + " degrees); ";
+  r.message = note + r.message;
+  r.evaluations = all.evaluations;
+  r.iterations = all.iterations;
+  r.factorizations = all.factorizations;
+  r.line_search_restarts = all.line_search_restarts;
+  r.history = std::move(all.history);
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.method = o.method;
+  if (faces != model.mesh().faces()) r.faces = faces;
+  r.regularisation = std::move(report);
+  const std::string name(method_name(o.method));
+  r.final_state = Checkpoint{name, r.iterations, r.evaluations, 0, 0, 0, 0, r.x, {}, r.x_previous, r.faces};
+  if (hooks.checkpoint) hooks.checkpoint(r.final_state);
+  return r;
+}
+
+}  // namespace rbc::solver
