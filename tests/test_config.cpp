@@ -1,6 +1,8 @@
 // Scene files: defaults, units, overrides, and errors that name file, line and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <unistd.h>
 #include <cstdio>
 #include <fstream>
@@ -83,6 +85,31 @@ TEST(Config, ResolvedTomlReadsBackToTheSameScene) {
   EXPECT_EQ(config::to_toml(back, false), config::to_toml(s, false));
 }
 
+// targets.reduced_volume sets V0 from A0; the resolved file, which carries both, reads back.
+TEST(Config, ReducedVolumeTargetSetsV0AndReadsBack) {
+  const auto s = config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/vesicle/oblate_v060.toml");
+  const double R0 = std::sqrt(140 / (4 * M_PI));
+  EXPECT_NEAR(s.model.V0, 0.6 * 4 * M_PI / 3 * R0 * R0 * R0, 1e-12);
+  const auto back = config::load_scene(write_scene("rv", config::to_toml(s, false)));
+  EXPECT_EQ(back.model.V0, s.model.V0);
+  EXPECT_EQ(config::to_toml(back, false), config::to_toml(s, false));
+}
+
+// auto: the vertex form without in-plane elasticity, [T]'s dihedral form with it; written resolved.
+TEST(Config, BendingDiscretisationFollowsTheInPlaneTerms) {
+  using energy::BendingDiscretisation;
+  const auto vesicle = config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/vesicle/prolate_v080.toml");
+  EXPECT_EQ(vesicle.model.bending_discretisation, BendingDiscretisation::Vertex);
+  EXPECT_NE(config::to_toml(vesicle, false).find("bending_discretisation = \"vertex\""), std::string::npos);
+  const auto rbc = config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/discocyte.toml");
+  EXPECT_EQ(rbc.model.bending_discretisation, BendingDiscretisation::Dihedral);
+  const auto springs_only = config::default_scene({"terms.local_area=off"});
+  EXPECT_EQ(springs_only.model.bending_discretisation, BendingDiscretisation::Dihedral);
+  const auto forced = config::load_scene(std::string(RBC_SOURCE_DIR) + "/configs/vesicle/prolate_v080.toml",
+                                         {"model.bending_discretisation=dihedral"});
+  EXPECT_EQ(forced.model.bending_discretisation, BendingDiscretisation::Dihedral);
+}
+
 struct Refusal {
   std::string text, needle;
 };
@@ -125,7 +152,12 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"[mesh]\nsource = \"file\"\n", "mesh.source = \"file\" needs mesh.file"},
         Refusal{"[terms]\nspring = \"off\"\nbending = \"off\"\nlocal_area = \"off\"\ntotal_area = \"off\"\n"
                 "volume = \"off\"\nddad = \"off\"\ndiad = \"off\"\n",
-                ":1: key 'terms': every term is off: the scene has no energy to minimise"}),
+                ":1: key 'terms': every term is off: the scene has no energy to minimise"},
+        Refusal{"[targets]\nV0 = 90.0\nreduced_volume = 0.6\n",
+                ":2: key 'targets.V0': give targets.V0 or targets.reduced_volume, not both"},
+        Refusal{"[model]\nbending_discretisation = \"vertex\"\n",
+                "key 'terms.bending': the vertex bending discretisation (model.bending_discretisation = \"vertex\") "
+                "has the classic (Helfrich) law only"}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(Config, LoadSectionSwitchesTheLoadOnWithForcesInAnyUnit) {

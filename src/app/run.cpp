@@ -139,6 +139,15 @@ void print_outcome(const solver::Result& r, const std::string& dir, const nlohma
                  l["force_pN"].get<double>(), l["patch_vertices"][0].get<int>(), l["patch_vertices"][1].get<int>(),
                  l["axial_diameter"].get<double>(), l["transverse_diameter"].get<double>());
   }
+  if (summary.contains("regularisation")) {
+    const nlohmann::json& g = summary["regularisation"];
+    std::fprintf(stderr,
+                 "fluid membrane: %d lbfgs cycles on normal frames, %d edge flips; smallest triangle angle %.1f° "
+                 "(start %.1f°); tangential |g|inf %.3e ε/µm is not part of the stop rule\n",
+                 g["cycles"].get<int>(), g["edge_flips"].get<int>(), g["min_angle_end_deg"].get<double>(),
+                 g["min_angle_start_deg"].get<double>(),
+                 g["full_gradient_inf_norm"].is_null() ? NAN : g["full_gradient_inf_norm"].get<double>());
+  }
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }
 

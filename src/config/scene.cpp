@@ -336,7 +336,7 @@ const std::vector<Entry>& schema() {
                            REF(model.references),
                            {{"stress_free", References::StressFree}, {"uniform", References::Uniform}}),
         choice<BendingScale>("model.bending_scale",
-                             "bending reading (docs/model.md §4.2): Helfrich-consistent m_c = 2π l0/a0s, or the "
+                             "dihedral bending reading (docs/model.md §4.2): m_c = 2π l0/a0s (8πkb on spheres), or the "
                              "literal-limit m_c = π l0/a0s with a 4x classic energy",
                              REF(model.bending_scale), {{"2pi", BendingScale::TwoPi}, {"pi", BendingScale::Pi}}),
         word("model.bending_discretisation",

@@ -168,12 +168,19 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
   const mesh::MeshQuality q = mesh::mesh_quality(model.mesh(), r.x);
   out["mesh_quality"] = {{"min_angle_deg", q.min_angle}, {"max_angle_deg", q.max_angle}, {"worst_face", q.worst_face}};
-  if (r.regularisation.used)  // docs/model.md §13: fluid membranes
-    out["regularisation"] = {{"cycles", r.regularisation.cycles},
+  if (r.regularisation.used) {  // docs/model.md §13: fluid membranes
+    std::vector<double> grad(model.dimension());
+    const double full = solver::inf_norm((model.evaluate(r.x, grad), grad));
+    out["regularisation"] = {{"stop_rule",
+                              "normal components: ‖n·∇U‖∞ ≤ gtol with n the last cycle's vertex normals (a fluid "
+                              "membrane's tangential forces are discretisation artefacts); gradient_inf_norm is that"},
+                             {"full_gradient_inf_norm", finite_or_null(full)},
+                             {"cycles", r.regularisation.cycles},
                              {"min_angle_start_deg", r.regularisation.min_angle_start},
                              {"min_angle_end_deg", r.regularisation.min_angle_end},
                              {"edge_flips", r.regularisation.flips},
                              {"relaxations_min_angle_before_after_deg", r.regularisation.relaxations}};
+  }
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     if (model.terms()[i]->property() == energy::Property::Bending)  // in units of a sphere's Helfrich energy
       out["bending"] = {{"discretisation", s.bending_discretisation},

@@ -27,11 +27,24 @@ struct Constraint {
 
 // Lower-triangle pattern of the 3·#V Hessian over every vertex pair an element couples, and the
 // position of each 3×3 block in it.
+// Records which vertex pairs a model's Gauss–Newton blocks couple.
+class PairSink final : public energy::BlockSink {
+ public:
+  std::set<std::pair<int, int>>& pairs;
+  explicit PairSink(std::set<std::pair<int, int>>& p) : pairs(p) {}
+  void add(int a, int b, const double*) override { pairs.insert({a, b}); }
+};
+
+// The hinges' pairs (every pair within {v1, v2, w3, w4}: the element terms and the A and V
+// constraint curvatures) and whatever else the model's blocks couple (the vertex bending's 1-rings).
 struct HessianPattern {
   std::vector<Index> rows, cols;
   std::map<std::pair<int, int>, int> block;  // (a ≥ b) → index of entry (3a, 3b)
-  explicit HessianPattern(const mesh::TriMesh& mesh) {
+  explicit HessianPattern(Problem& problem) {
+    const mesh::TriMesh& mesh = problem.mesh();
     std::set<std::pair<int, int>> pairs;
+    PairSink sink(pairs);
+    problem.gauss_newton(problem.x(), sink);
     for (int v = 0; v < mesh.num_vertices(); ++v) pairs.insert({v, v});
     for (const mesh::Edge& e : mesh.edges()) {
       const int h[4] = {e.v1, e.v2, e.w3, e.w4};
@@ -48,20 +61,35 @@ struct HessianPattern {
   }
 };
 
+// Adds factor × each block; under a normal frame (unit normals, Problem::set_normal_frame) the
+// projected block n_a (n_aᵀ B n_b) n_bᵀ, so that Ipopt's Hessian is Π H Π like its gradient and
+// Jacobian.
 class HessianSink final : public energy::BlockSink {
  public:
-  HessianSink(const HessianPattern& p, Number* values, double factor) : p_(p), v_(values), f_(factor) {}
+  HessianSink(const HessianPattern& p, Number* values, double factor, std::span<const double> frame = {})
+      : p_(p), v_(values), f_(factor), frame_(frame) {}
   void add(int a, int b, const double* m) override {
     int k = p_.block.at({a, b});
+    double block[9];
+    std::copy(m, m + 9, block);
+    if (!frame_.empty()) {
+      const double *na = &frame_[3 * a], *nb = &frame_[3 * b];
+      double c = 0;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) c += na[i] * m[3 * i + j] * nb[j];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) block[3 * i + j] = c * na[i] * nb[j];
+    }
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (a != b || i >= j) v_[k++] += f_ * m[3 * i + j];
+        if (a != b || i >= j) v_[k++] += f_ * block[3 * i + j];
   }
 
  private:
   const HessianPattern& p_;
   Number* v_;
   double f_;
+  std::span<const double> frame_;
 };
 
 // Variables z = (x, s, p, n): the 3·#V coordinates, one lifted variable s_k per curved global
@@ -80,7 +108,7 @@ class MembraneNlp final : public Ipopt::TNLP {
         mon_(mon),
         r_(r),
         nx_(static_cast<Index>(x0_.size())),
-        pattern_(problem.mesh()),
+        pattern_(problem),
         split_(split),
         H_(split.size()),
         curvature_(curvature),
@@ -168,6 +196,7 @@ class MembraneNlp final : public Ipopt::TNLP {
       problem_.measure_gradient(*hard_[k].measure, x, std::span<double>(values + k * nx_, nx_));
     for (Index k = 0; k < L_; ++k)
       problem_.measure_gradient(lifted_[k]->measure(), x, std::span<double>(values + (C + k) * nx_, nx_));
+    for (Index k = 0; k < C + L_; ++k) problem_.project(std::span<double>(values + k * nx_, nx_));
     Number* e = values + dense_ * nx_;
     std::fill(e, e + L_, -1.0);
     if (H_) {
@@ -187,7 +216,7 @@ class MembraneNlp final : public Ipopt::TNLP {
       return true;
     }
     std::fill(values, values + nh, 0.0);
-    HessianSink sink(pattern_, values, obj_factor);
+    HessianSink sink(pattern_, values, obj_factor, problem_.normal_frame());
     // The lifted terms add their own sparse curvature (DIAD smoothing) through the same blocks.
     problem_.gauss_newton(std::span<const double>(z, nx_), sink, direct_mask_ | lifted_mask_);
     for (Index k = 0; k < L_; ++k)
@@ -196,11 +225,24 @@ class MembraneNlp final : public Ipopt::TNLP {
     // ΔA's (bilayer couple) is left out: it is not needed for convergence here.
     const std::span<const double> x(z, nx_);
     for (std::size_t k = 0; k < (curvature_ ? hard_.size() : 0); ++k) {
-      HessianSink constraint(pattern_, values, lambda[k]);
+      HessianSink constraint(pattern_, values, lambda[k], problem_.normal_frame());
       const geometry::HessianBlock add = [&constraint](int a, int b, const double* m) { constraint.add(a, b, m); };
       const energy::Property p = hard_[k].measure->property();
       if (p == energy::Property::TotalArea) geometry::total_area_hessian(problem_.mesh(), x, add);
       if (p == energy::Property::Volume) geometry::volume_hessian(problem_.mesh(), x, add);
+    }
+    // Under a normal frame the gradient and Jacobian have no tangential part and the Hessian is
+    // projected, so 2 of every vertex's 3 directions would be singular and Ipopt would regularise
+    // every direction to get past them. A unit stiffness on exactly those directions,
+    // (I − n nᵀ) per vertex, makes the system regular and keeps every step normal (its tangential
+    // right-hand side is zero).
+    const std::span<const double> frame = problem_.normal_frame();
+    for (std::size_t v = 0; 3 * v < frame.size(); ++v) {
+      const double* nv = &frame[3 * v];
+      double block[9];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) block[3 * i + j] = (i == j) - nv[i] * nv[j];
+      HessianSink(pattern_, values, 1.0).add(static_cast<int>(v), static_cast<int>(v), block);
     }
     return true;
   }

@@ -38,6 +38,23 @@ void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::
   for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
 }
 
+// What most likely holds a stalled run, from the state it stalled in: collapsing triangles
+// (a membrane without in-plane stiffness), hinges at the DIAD |θ| kink (only with DIAD on), or
+// neither. Terms that are off are never named.
+std::string stall_cause(Problem& problem, const std::vector<double>& x) {
+  const mesh::MeshQuality q = mesh::mesh_quality(problem.mesh(), x);
+  if (q.min_angle < 5)
+    return "triangles collapsing (smallest angle " + std::to_string(q.min_angle) + " degrees at face " +
+           std::to_string(q.worst_face) +
+           "): nothing holds the vertices in the surface; solver.regularise = \"on\" keeps the mesh regular";
+  if (problem.params().on(energy::Property::Diad) &&
+      geometry::flat_hinges(problem.geometry_at(x, geometry::kAngles)) > 0)
+    return "a non-smooth trap at the DIAD |θ| kink (see pinned_edges; try solver.preconditioner = \"full\" or "
+           "model.diad_smoothing)";
+  return "slow progress (smallest triangle angle " + std::to_string(q.min_angle) +
+         " degrees; try solver.preconditioner = \"full\")";
+}
+
 }  // namespace
 
 Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mon) {
@@ -77,11 +94,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
           gnorm > 0.1 * window_gradient) {
         r.stop_reason = "stalled";
         r.message = "energy fell by less than 1e-5 (relative) in " + std::to_string(kStallIterations) +
-                    " iterations with |g|inf above 1000 gtol: " +
-                    (geometry::flat_hinges(problem.geometry_at(x, geometry::kAngles)) > 0
-                         ? "a non-smooth trap (see pinned_edges; try solver.preconditioner = \"full\" or "
-                           "model.diad_smoothing)"
-                         : "slow progress with no hinge at the |θ| kink (try solver.preconditioner = \"full\")");
+                    " iterations with |g|inf above 1000 gtol: " + stall_cause(problem, x);
         break;
       }
       window_start = e.total, window_gradient = gnorm;
@@ -146,7 +159,8 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       r.stop_reason = "line_search";
       r.message =
           "no step satisfied the Wolfe conditions in 40 trials, nor after a restart with a fresh "
-          "preconditioner and a step capped by the limit margin (at a kink? see pinned_edges)";
+          "preconditioner and a step capped by the limit margin: " +
+          stall_cause(problem, x);
       break;
     }
     Pair p{std::vector<double>(x.size()), std::vector<double>(x.size()), 0};

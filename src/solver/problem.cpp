@@ -41,7 +41,7 @@ void Problem::set_normal_frame(std::vector<double> normals) {
   have_last_ = false;  // the cached gradient was projected differently
 }
 
-void Problem::project(std::vector<double>& v) const {
+void Problem::project(std::span<double> v) const {
   if (normals_.empty()) return;
   for (std::size_t i = 0; i < v.size(); i += 3) {
     const double* n = &normals_[i];

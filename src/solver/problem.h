@@ -43,7 +43,9 @@ class Problem {
   /// (regularisation.h): its energy has no tangential stiffness, so tangential steps only drift.
   void set_normal_frame(std::vector<double> normals);
   /// v_v ← n_v (n_v·v_v) under a normal frame; unchanged without one.
-  void project(std::vector<double>& v) const;
+  void project(std::span<double> v) const;
+  /// The normal frame's unit normals (3·#V), empty without one.
+  std::span<const double> normal_frame() const { return normals_; }
   long evaluations() const { return evaluations_; }
   /// Counts evaluations made on another problem (a target stage, a resumed run's past) into this one.
   void add_evaluations(long n) { evaluations_ += n; }

@@ -29,7 +29,7 @@ Result run_on(const mesh::TriMesh& mesh, const energy::ModelParams& params, cons
   if (m == Method::Ipopt) pure.emplace(continued.with_continuation(false));
   Problem problem(pure ? *pure : continued, x);
   problem.add_evaluations(all.evaluations);
-  if (m == Method::Lbfgs) problem.set_normal_frame(mesh::vertex_normals(mesh, x));
+  problem.set_normal_frame(mesh::vertex_normals(mesh, x));
   Monitor mon(problem, o, hooks.progress);
   Result r = m == Method::Ipopt ? ipopt(problem, o, mon) : lbfgs(problem, o, hooks, mon);
   mon.finish(r);
