@@ -12,6 +12,7 @@
 #include "solver/problem.h"
 #include "solver/regularisation.h"
 #include "solver/solver.h"
+#include "support_dense_sink.h"
 #include "support_meshes.h"
 
 using namespace rbc;
@@ -38,20 +39,6 @@ double psi(const mesh::TriMesh& mesh, const std::vector<double>& x, int v, doubl
       if (w == v) A += g.area(t) / 3;
   return (2 * M - c0 * A) / std::sqrt(A);
 }
-
-class DenseSink final : public energy::BlockSink {
- public:
-  explicit DenseSink(int n) : n_(n), H(static_cast<std::size_t>(n) * n, 0.0) {}
-  void add(int a, int b, const double* m) override {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        H[(3 * a + i) * n_ + 3 * b + j] += m[3 * i + j];
-        if (a != b) H[(3 * b + j) * n_ + 3 * a + i] += m[3 * i + j];
-      }
-  }
-  int n_;
-  std::vector<double> H;
-};
 
 TEST(VertexBending, GradientMatchesFiniteDifferencesAndTaylor) {
   for (double m0 : {0.0, 0.7}) {
@@ -81,7 +68,7 @@ TEST(VertexBending, GaussNewtonBlocksAreTheOuterProductsOfTheVertexMeasureGradie
   const double m0 = 0.3, kappa = 48, h = 1e-6;
   energy::Model model(m.sfs.mesh, m.sfs.x, vertex_bending(m0), true);
   const int n = model.dimension();
-  DenseSink sink(n);
+  test::DenseSink sink(n);
   const auto ones = model.gauss_newton(m.x, sink);
   EXPECT_TRUE(ones.u.empty());
   std::vector<double> expected(sink.H.size(), 0.0);

@@ -11,30 +11,16 @@
 
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
+#include "support_dense_sink.h"
 #include "support_meshes.h"
 
 using namespace rbc;
 
 namespace {
 
-// The dense 3·#V matrix of the blocks and rank-one parts the model reports at x.
-class DenseSink final : public energy::BlockSink {
- public:
-  explicit DenseSink(int n) : n_(n), H(static_cast<std::size_t>(n) * n, 0.0) {}
-  void add(int a, int b, const double* m) override {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        H[(3 * a + i) * n_ + 3 * b + j] += m[3 * i + j];
-        if (a != b) H[(3 * b + j) * n_ + 3 * a + i] += m[3 * i + j];
-      }
-  }
-  int n_;
-  std::vector<double> H;
-};
-
 std::vector<double> gauss_newton(energy::Model& model, const std::vector<double>& x) {
   const int n = model.dimension();
-  DenseSink sink(n);
+  test::DenseSink sink(n);
   const auto ones = model.gauss_newton(x, sink);
   for (std::size_t k = 0; k < ones.u.size(); ++k)
     for (int i = 0; i < n; ++i)

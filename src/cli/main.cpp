@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
   m_gen->add_option("--area", ma.params.area, "sfs: area (µm²)")->capture_default_str();
   m_gen->add_option("--reduced-volume", ma.params.reduced_volume, "sfs: reduced volume")->capture_default_str();
   m_gen->add_option("--radius", ma.params.radius, "sphere: radius (µm)")->capture_default_str();
-  m_gen->add_option("--axes", ma.params.axes, "ellipsoid: three semi-axes (µm)")->expected(3);
+  m_gen->add_option("--axes", ma.params.axes,
+                    "ellipsoid: three semi-axes (µm)");  // a std::array: CLI11 takes its three values itself
   m_gen->add_option("-o,--output", ma.output, "output file (.off .ply .obj .vtp)")->required();
   auto* m_rem = c_mesh->add_subcommand("remesh", "isotropic remeshing (CGAL)");
   m_rem->add_option("input", ma.input)->required();
