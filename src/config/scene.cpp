@@ -530,9 +530,7 @@ Scene read_table(toml::table& t, Context& c) {
   }
   // auto: a fluid membrane (no springs, no local area) gets the bending that converges; an RBC
   // scene keeps [T]'s. Resolved here, so that a run's config.toml names the one used.
-  if (s.bending_discretisation == "auto")
-    s.bending_discretisation =
-        s.model.on(energy::Property::Spring) || s.model.on(energy::Property::LocalArea) ? "dihedral" : "vertex";
+  if (s.bending_discretisation == "auto") s.bending_discretisation = s.model.fluid() ? "vertex" : "dihedral";
   s.model.bending_discretisation = s.bending_discretisation == "vertex" ? energy::BendingDiscretisation::Vertex
                                                                         : energy::BendingDiscretisation::Dihedral;
   if (s.target_reduced_volume > 0) {

@@ -65,6 +65,9 @@ struct ModelParams {
 
   LawKind law_of(Property p) const { return law[static_cast<int>(p)]; }
   bool on(Property p) const { return law_of(p) != LawKind::Off; }
+  /// No in-plane elasticity (neither spring nor local area): a fluid membrane, which gets the vertex
+  /// bending and the mesh regularisation by default (docs/model.md §13).
+  bool fluid() const { return !on(Property::Spring) && !on(Property::LocalArea); }
   void set_law(Property p, LawKind k) { law[static_cast<int>(p)] = k; }
 
  private:

@@ -170,7 +170,8 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   out["mesh_quality"] = {{"min_angle_deg", q.min_angle}, {"max_angle_deg", q.max_angle}, {"worst_face", q.worst_face}};
   if (r.regularisation.used) {  // docs/model.md §13: fluid membranes
     std::vector<double> grad(model.dimension());
-    const double full = solver::inf_norm((model.evaluate(r.x, grad), grad));
+    model.evaluate(r.x, grad);
+    const double full = solver::inf_norm(grad);
     out["regularisation"] = {{"stop_rule",
                               "normal components: ‖n·∇U‖∞ ≤ gtol with n the last cycle's vertex normals (a fluid "
                               "membrane's tangential forces are discretisation artefacts); gradient_inf_norm is that"},

@@ -3,16 +3,10 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "mesh/mesh_quality.h"
+
 namespace rbc::mesh {
 namespace {
-
-// Angle at p in the triangle (p, a, b).
-double angle_at(std::span<const double> x, int p, int a, int b) {
-  double u[3], v[3];
-  for (int i = 0; i < 3; ++i) u[i] = x[3 * a + i] - x[3 * p + i], v[i] = x[3 * b + i] - x[3 * p + i];
-  const double c[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return std::atan2(std::hypot(c[0], c[1], c[2]), u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
-}
 
 long long key(int a, int b) {
   return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a;
@@ -32,7 +26,7 @@ int equiangulate(int vertices, std::vector<Face>& faces, std::span<const double>
     int made = 0;
     for (const Edge& e : mesh.edges()) {
       if (touched[e.fa] || touched[e.fb]) continue;
-      if (angle_at(x, e.w3, e.v1, e.v2) + angle_at(x, e.w4, e.v1, e.v2) <= M_PI + 1e-12) continue;
+      if (corner_angle(x, e.w3, e.v1, e.v2) + corner_angle(x, e.w4, e.v1, e.v2) <= M_PI + 1e-12) continue;
       if (edges.count(key(e.w3, e.w4)) || valence[e.v1] <= 3 || valence[e.v2] <= 3) continue;
       // Face A = (v1, v2, w3) and B = (v2, v1, w4) bound the quad v1 → w4 → v2 → w3; its other
       // diagonal gives (v1, w4, w3) and (w4, v2, w3), oriented as before.

@@ -15,4 +15,8 @@ struct MeshQuality {
 
 MeshQuality mesh_quality(const TriMesh& mesh, std::span<const double> x);
 
+/// The angle at vertex p of the triangle (p, a, b), radians: atan2(|u × v|, u·v), accurate for the
+/// near-zero angles the regulariser watches.
+double corner_angle(std::span<const double> x, int p, int a, int b);
+
 }  // namespace rbc::mesh

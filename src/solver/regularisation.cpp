@@ -45,7 +45,7 @@ Result run_on(const mesh::TriMesh& mesh, const energy::ModelParams& params, cons
 
 bool regularise(const energy::Model& model, const Options& o) {
   if (o.regularise != Regularise::Auto) return o.regularise == Regularise::On;
-  return !model.params().on(energy::Property::Spring) && !model.params().on(energy::Property::LocalArea);
+  return model.params().fluid();
 }
 
 Result solve_regularised(const energy::Model& model, const std::vector<double>& x0, const Options& o,
