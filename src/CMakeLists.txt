@@ -12,6 +12,7 @@ add_library(rbc_core STATIC
   geometry/geometry.cpp
   geometry/totals.cpp
   geometry/hessians.cpp
+  geometry/point_triangle.cpp
   analysis/shape_measures.cpp
   analysis/shape_class.cpp
   analysis/stretch_measures.cpp
@@ -20,6 +21,7 @@ add_library(rbc_core STATIC
   energy/parameters.cpp
   energy/registry.cpp
   energy/vertex_bending.cpp
+  energy/contact.cpp
   energy/load_patches.cpp
   energy/model.cpp
   energy/gradient_check.cpp

@@ -22,6 +22,7 @@ add_executable(rbc_tests
   test_sweep_plan.cpp
   test_kink.cpp
   test_fluid.cpp
+  test_contact.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)

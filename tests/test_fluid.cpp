@@ -91,6 +91,38 @@ TEST(VertexBending, GaussNewtonBlocksAreTheOuterProductsOfTheVertexMeasureGradie
   EXPECT_LT(worst / scale, 1e-6);
 }
 
+// Gauss–Newton plus curvature is the whole Hessian: against central differences of the analytic
+// gradient (an independent route: no second derivative of θ, l or a is used), on a perturbed
+// level-1 mesh, with and without spontaneous curvature; the curvature part is not small there.
+TEST(VertexBending, GaussNewtonPlusCurvatureIsTheHessian) {
+  for (double m0 : {0.0, 0.6}) {
+    SCOPED_TRACE("m0 " + std::to_string(m0));
+    const test::PerturbedSfs m(1, 0.02, 9);
+    energy::Model model(m.sfs.mesh, m.sfs.x, vertex_bending(m0), true);
+    const int n = model.dimension();
+    test::DenseSink gn(n), full(n);
+    model.gauss_newton(m.x, gn);
+    model.gauss_newton(m.x, full);
+    model.curvature(m.x, full);
+    std::vector<double> xp = m.x, xm = m.x, gp(n), gm(n);
+    const double h = 1e-6;
+    double scale = 0, worst = 0, curvature = 0;
+    for (int i = 0; i < n; ++i) {
+      xp[i] += h, xm[i] -= h;
+      model.evaluate(xp, gp), model.evaluate(xm, gm);
+      xp[i] = xm[i] = m.x[i];
+      for (int r = 0; r < n; ++r) {
+        const double fd = (gp[r] - gm[r]) / (2 * h), k = static_cast<std::size_t>(r) * n + i;
+        scale = std::max(scale, std::abs(fd));
+        worst = std::max(worst, std::abs(full.H[k] - fd));
+        curvature = std::max(curvature, std::abs(full.H[k] - gn.H[k]));
+      }
+    }
+    EXPECT_LT(worst / scale, 1e-7);      // measured 3e-10 and 2e-10
+    EXPECT_GT(curvature / scale, 0.05);  // measured 0.16 and 0.15: a missing curvature would fail
+  }
+}
+
 // Sphere of radius R: (κ/2)(2/R − c0)² 4πR², reached at second order (tools/studies/sphere_convergence:
 // +1.90e-3, +4.76e-4, +1.19e-4, +2.98e-5 at levels 3–6 for c0 = 0), whatever R.
 TEST(VertexBending, SphereConvergesToHelfrichAtSecondOrder) {

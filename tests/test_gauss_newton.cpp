@@ -63,6 +63,9 @@ TEST(GaussNewton, EqualsTheHessianWhereEveryDeltaIsZero) {
   const test::PerturbedSfs m(1, 0.02, 3);  // 42 vertices; the perturbed mesh is its own reference
   for (const energy::PropertyInfo& info : energy::properties()) {
     if (info.property == energy::Property::Bending) continue;  // below
+    // Zero on a smooth surface (no pair in range), so nothing to compare: test_contact.cpp checks
+    // its blocks on two close sheets.
+    if (info.property == energy::Property::Contact) continue;
     for (energy::LawKind law : info.laws) {
       SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
       energy::ModelParams p = test::only(info.property, law);
@@ -158,11 +161,13 @@ TEST(GaussNewton, BendingBlocksAreTheOuterProductsOfTheMeasureGradients) {
 }
 
 // Every property in every law it allows: analytic gradient against finite differences and the
-// Taylor test, from the registry alone (a new property or law is covered without new test code).
+// Taylor test, from the registry alone (a new property or law is covered without new test code;
+// the contact term is zero on this smooth mesh and is checked in test_contact.cpp).
 TEST(Registry, EveryPropertyInEveryLawPassesTheGradientChecks) {
   const test::PerturbedSfs m(3, 0.01, 11);
   for (const energy::PropertyInfo& info : energy::properties())
     for (energy::LawKind law : info.laws) {
+      if (info.property == energy::Property::Contact) continue;  // zero here; test_contact.cpp
       SCOPED_TRACE(std::string(info.key) + " " + std::string(energy::law_key(law)));
       energy::ModelParams p = test::only(info.property, law);
       p.load_force = 1e4;

@@ -82,4 +82,10 @@ Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local,
   return gn;
 }
 
+void Model::curvature(std::span<const double> x, BlockSink& local, unsigned mask) {
+  geom_.update(x, needs_ | geometry::kVolume);
+  for (std::size_t i = 0; i < terms_.size(); ++i)
+    if (mask & (1u << i)) terms_[i]->curvature(geom_, local);
+}
+
 }  // namespace rbc::energy

@@ -54,6 +54,8 @@ class Model {
     std::vector<double> w;
   };
   RankOnes gauss_newton(std::span<const double> x, BlockSink& local, unsigned mask = ~0u);
+  /// The terms' curvature beyond Gauss–Newton (Term::curvature), where a term states it.
+  void curvature(std::span<const double> x, BlockSink& local, unsigned mask = ~0u);
 
   /// The geometry of the last evaluation (for measures and diagnostics).
   const geometry::Geometry& geometry() const { return geom_; }

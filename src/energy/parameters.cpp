@@ -90,6 +90,10 @@ std::vector<ParamIssue> validate(const ModelParams& p) {
   need(p.diad_smoothing >= 0, "model.diad_smoothing", "DIAD smoothing must be >= 0");
   need(p.wlc_x0 > 0 && p.wlc_x0 < 1, "spring.x0", "WLC x0 = l0/lmax must lie in (0, 1)");
   need(p.pow_q >= 1, "spring.q", "POW exponent q must be >= 1");
+  if (on(Property::Contact)) {
+    need(p.kc > 0, "moduli.kc", "the contact strength kc must be > 0, got " + v(p.kc));
+    need(p.contact_range >= 0, "model.contact_range", "the contact range must be >= 0 (0: half the mean edge)");
+  }
   if (on(Property::Load)) {
     need(std::isfinite(p.load_force), "load.force", "the force must be finite");
     const auto& e = p.load_axis;

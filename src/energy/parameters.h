@@ -13,9 +13,9 @@ namespace rbc::energy {
 
 /// The seven geometric properties of Tan's model, one energy term each, and the external terms a
 /// scene may add (Load: a stretching force on two contact patches); registry.h lists them.
-enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad, Load };
-inline constexpr int kPropertyCount = static_cast<int>(Property::Load) + 1;
-/// Config key of a property ("spring", "bending", …, "diad", "load").
+enum class Property { Spring, Bending, LocalArea, TotalArea, Volume, Ddad, Diad, Load, Contact };
+inline constexpr int kPropertyCount = static_cast<int>(Property::Contact) + 1;
+/// Config key of a property ("spring", "bending", …, "diad", "load", "contact").
 std::string_view property_key(Property p);
 
 /// What a scene's terms.X = "on" means: each property's classic law or its nonlinear one (registry.h).
@@ -62,6 +62,9 @@ struct ModelParams {
   double load_force = 0;
   std::array<double, 3> load_axis = {1, 0, 0};
   double load_patch_fraction = 0.02, load_contact_diameter = 0;
+  // Self-avoidance (docs/model.md §14): strength kc (ε) and range δ (l; 0 = half the reference
+  // mesh's mean edge length).
+  double kc = 1, contact_range = 0;
 
   LawKind law_of(Property p) const { return law[static_cast<int>(p)]; }
   bool on(Property p) const { return law_of(p) != LawKind::Off; }
@@ -75,6 +78,7 @@ struct ModelParams {
     std::array<LawKind, kPropertyCount> a{};
     a.fill(LawKind::Barrier);
     a[static_cast<int>(Property::Load)] = LawKind::Off;
+    a[static_cast<int>(Property::Contact)] = LawKind::Off;
     return a;
   }
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "energy/contact.h"
 #include "energy/load_patches.h"
 #include "energy/term_templates.h"
 #include "energy/vertex_bending.h"
@@ -17,6 +18,7 @@ using units::Dim;
 constexpr LawKind kQuadraticOrBarrier[] = {LawKind::Quadratic, LawKind::Barrier};
 constexpr LawKind kSpringLaws[] = {LawKind::Quadratic, LawKind::Barrier, LawKind::WlcPow};
 constexpr LawKind kLinearOnly[] = {LawKind::Linear};
+constexpr LawKind kBarrierOnly[] = {LawKind::Barrier};
 
 // The law of kind k for a property with coefficient c: the classic quadratic (K/2) δ², or Tan's
 // barrier with k̂ from Eq. 28 (under the ADE rule of model.ade_khat).
@@ -116,6 +118,10 @@ PatchSeparation patch_separation(const ModelParams& p, const Geometry& ref) {
 std::unique_ptr<Term> load(const ModelParams& p, const Geometry& ref, LawKind k, bool) {
   return std::make_unique<GlobalTermOf<PatchSeparation>>(Property::Load, k, patch_separation(p, ref),
                                                          LinearLaw{-p.load_force}, 0.0, 1.0);
+}
+
+std::unique_ptr<Term> contact(const ModelParams& p, const Geometry& ref, LawKind, bool) {
+  return std::make_unique<Contact>(ref.mesh(), p.kc, p.contact_range > 0 ? p.contact_range : 0.5 * ref.mean_length());
 }
 
 template <class M>
@@ -242,6 +248,21 @@ const PropertyInfo kTable[] = {
            return Coefficient{Property::Load, 0, -kInf, kInf};
          },
      .make = load,
+     .external = true},
+    {.property = Property::Contact,
+     .key = "contact",
+     .global = false,
+     .classic = LawKind::Barrier,
+     .nonlinear = LawKind::Barrier,
+     .laws = kBarrierOnly,
+     .modulus = {"moduli.kc", "self-avoidance strength kc of U = kc (1 − d/δ)³/(d/δ) per close pair", Dim::Energy,
+                 &ModelParams::kc},
+     // Not one of [T]'s terms: no modulus K or limits.
+     .coefficient =
+         [](const ModelParams&) {
+           return Coefficient{Property::Contact, 0, -kInf, kInf};
+         },
+     .make = contact,
      .external = true},
 };
 static_assert(std::size(kTable) == kPropertyCount, "one registry entry per Property");

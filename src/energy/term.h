@@ -68,6 +68,10 @@ class Term {
   /// curvature adds element by element (the smoothed DIAD |θ|), their rank-one part being
   /// GlobalTerm::rank_one.
   virtual void gauss_newton(const Geometry& g, BlockSink& out) const = 0;
+  /// Adds the rest of the exact ∇²U (lower blocks), so that gauss_newton plus curvature is the
+  /// Hessian, for a term that states it; nothing otherwise. Indefinite in general: for Newton
+  /// steps that need more than Gauss–Newton's (Ipopt on the fluid vesicle, docs/model.md §13).
+  virtual void curvature(const Geometry&, BlockSink&) const {}
   /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
   /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
   virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;

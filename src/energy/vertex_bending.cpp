@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "energy/term_templates.h"
+#include "geometry/hessians.h"
 #include "util/parallel.h"
 
 namespace rbc::energy {
@@ -70,22 +71,60 @@ double VertexBending::evaluate(const Geometry& g, Adjoint* adj, Violation*) cons
   return energy;
 }
 
+void VertexBending::ring_gradients(const Geometry& g, int v, double dM, double dA, LocalGradient& out) const {
+  LocalGradientSink sink{g, out};
+  for (int k = edge_begin_[v]; k < edge_begin_[v + 1]; ++k) {
+    const int j = edges_[k];
+    sink.angle(j, 0.25 * dM * g.length(j));
+    sink.length(j, 0.25 * dM * g.angle(j));
+  }
+  for (int k = face_begin_[v]; k < face_begin_[v + 1]; ++k) sink.area(faces_[k], dA / 3.0);
+}
+
 void VertexBending::gauss_newton(const Geometry& g, BlockSink& out) const {
   vertex_sums(g);
   for (int v = 0; v < g.mesh().num_vertices(); ++v) {
     const double a = a_[v], rs = std::sqrt(a), h = 2 * m_[v] / a - c0_;
     // ψ = (2M − c0 A)/√A: ∂ψ/∂M = 2/√A, ∂ψ/∂A = −(c0 + h/2)/√A.
-    const double dM = 2 / rs, dA = -(c0_ + 0.5 * h) / rs;
     LocalGradient lg;
-    LocalGradientSink sink{g, lg};
-    for (int k = edge_begin_[v]; k < edge_begin_[v + 1]; ++k) {
-      const int j = edges_[k];
-      sink.angle(j, 0.25 * dM * g.length(j));
-      sink.length(j, 0.25 * dM * g.angle(j));
-    }
-    for (int k = face_begin_[v]; k < face_begin_[v + 1]; ++k) sink.area(faces_[k], dA / 3.0);
+    ring_gradients(g, v, 2 / rs, -(c0_ + 0.5 * h) / rs, lg);
     detail::add_outer(lg, kappa_, out);
   }
+}
+
+void VertexBending::curvature(const Geometry& g, BlockSink& out) const {
+  const int nv = g.mesh().num_vertices();
+  Adjoint adj;
+  adj.reset(g.mesh());
+  evaluate(g, &adj, nullptr);  // also M, A and ∂U/∂M per vertex
+  for (int v = 0; v < nv; ++v) {
+    const double a = a_[v], rs = std::sqrt(a), h = 2 * m_[v] / a - c0_;
+    LocalGradient full, gn;
+    ring_gradients(g, v, 1, -m_[v] / a, full);
+    detail::add_outer(full, 4 * kappa_ / a, out);
+    ring_gradients(g, v, 2 / rs, -(c0_ + 0.5 * h) / rs, gn);
+    detail::add_outer(gn, -kappa_, out);
+  }
+  // ∂U/∂M ∇²M with ∇²(lθ) = θ∇²l + l∇²θ + ∇l∇θᵀ + ∇θ∇lᵀ: the adjoint holds the first two (and
+  // ∂U/∂A ∇²A), the product's cross term is added here with c_j = ∂U/∂(l_jθ_j).
+  for (int j = 0; j < g.mesh().num_edges(); ++j) {
+    const mesh::Edge& E = g.mesh().edges()[j];
+    const double c = 0.25 * (dm_[E.v1] + dm_[E.v2]);
+    double gl[12] = {}, gt[12];
+    g.length_gradient(j, gl);
+    g.angle_gradient(j, gt);
+    const int ids[4] = {E.v1, E.v2, E.w3, E.w4};
+    for (int p = 0; p < 4; ++p)
+      for (int q = 0; q < 4; ++q) {
+        if (ids[p] < ids[q]) continue;
+        double block[9];
+        for (int r = 0; r < 3; ++r)
+          for (int s = 0; s < 3; ++s)
+            block[3 * r + s] = c * (gl[3 * p + r] * gt[3 * q + s] + gt[3 * p + r] * gl[3 * q + s]);
+        out.add(ids[p], ids[q], block);
+      }
+  }
+  geometry::adjoint_hessian(g, adj, [&out](int a, int b, const double* m) { out.add(a, b, m); });
 }
 
 void VertexBending::vertex_energies(const Geometry& g, std::vector<double>& pv) const {

@@ -7,6 +7,7 @@
 // refinement (docs/model.md §4.2). Like every term it is a function of l, θ and a only.
 #include <vector>
 
+#include "energy/measures.h"
 #include "energy/term.h"
 
 namespace rbc::energy {
@@ -23,11 +24,16 @@ class VertexBending final : public Term {
   /// Σ_v κ ∇ψ_v ∇ψ_vᵀ with ψ_v = (2M_v − c0 A_v)/√A_v (U = Σ (κ/2) ψ_v²): couples each vertex's
   /// 1-ring, every pair of it.
   void gauss_newton(const Geometry& g, BlockSink& out) const override;
+  /// With U_v(M, A) = (κ/2)(4M²/A − 4c0M + c0²A), ∇²U = Σ_v (4κ/A)(∇M − (M/A)∇A)(…)ᵀ + ∂U/∂M ∇²M
+  /// + ∂U/∂A ∇²A; this adds that less the Gauss–Newton part (∇²θ by differences, hessians.h).
+  void curvature(const Geometry& g, BlockSink& out) const override;
   void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const override;
 
  private:
   // M_v and A_v of every vertex into m_, a_.
   void vertex_sums(const Geometry& g) const;
+  // The 1-ring gradients ∇M_v and ∇A_v.
+  void ring_gradients(const Geometry& g, int v, double dM, double dA, LocalGradient& out) const;
   double kappa_, c0_;
   // Incident edges and faces of each vertex (compressed rows).
   std::vector<int> edge_begin_, edges_, face_begin_, faces_;

@@ -132,15 +132,17 @@ void Geometry::area_gradient(int t, double out[9]) const {
 
 void Geometry::angle_gradient(int j, double out[12]) const {
   const mesh::Edge& E = mesh_.edges()[j];
-  const double l = len_[j];
   double r3[3], r4[3];
   sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
   sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
-  const double* e = &unit_[3 * j];
+  hinge_gradient(&unit_[3 * j], len_[j], r3, r4, &normal_[3 * E.fa], area_[E.fa], &normal_[3 * E.fb], area_[E.fb], out);
+}
+
+void hinge_gradient(const double* e, double l, const double* r3, const double* r4, const double* na, double aa,
+                    const double* nb, double ab, double out[12]) {
   const double s3 = dot(r3, e) / l, s4 = dot(r4, e) / l;
   // n/h with h = 2a/l the wing height (the standard hinge gradient; sums to zero, no arccos).
-  const double ca = l / (2 * area_[E.fa]), cb = l / (2 * area_[E.fb]);
-  const double *na = &normal_[3 * E.fa], *nb = &normal_[3 * E.fb];
+  const double ca = l / (2 * aa), cb = l / (2 * ab);
   for (int k = 0; k < 3; ++k) {
     out[k] = (1 - s3) * ca * na[k] + (1 - s4) * cb * nb[k];
     out[3 + k] = s3 * ca * na[k] + s4 * cb * nb[k];

@@ -78,6 +78,12 @@ class Geometry {
   mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
+/// ∂θ/∂(x_v1, x_v2, x_w3, x_w4) of one hinge from its unit edge e (v1 → v2), length l, wings
+/// r3 = x_w3 − x_v1, r4 = x_w4 − x_v1, and its faces' unit normals and areas (fa holds w3): the
+/// kernel of Geometry::angle_gradient, also for points that are not a Geometry's (hessians.cpp).
+void hinge_gradient(const double* e, double l, const double* r3, const double* r4, const double* na, double aa,
+                    const double* nb, double ab, double out[12]);
+
 /// |θ| below which a hinge counts as at the corner of the exact |θ| (rad).
 inline constexpr double kCornerAngle = 1e-5;
 

@@ -75,9 +75,15 @@ void write_results(const std::string& path, const config::Study& study, const st
   // The load's columns only when some case has a load (they would be NA in every other study).
   bool loaded = false;
   for (const nlohmann::json& s : summaries) loaded = loaded || (s.is_object() && s.contains("load"));
+  // An external term's energy column (load, contact) only when some case has that term.
+  auto in_some_case = [&summaries](std::string_view key) {
+    for (const nlohmann::json& s : summaries)
+      if (s.is_object() && s.contains("energy") && s["energy"].contains(key)) return true;
+    return false;
+  };
   std::vector<std::string> terms;
   for (const energy::PropertyInfo& t : energy::properties())
-    if (!t.external || loaded) terms.emplace_back(t.key);
+    if (!t.external || in_some_case(t.key)) terms.emplace_back(t.key);
   out << "case,start_from";
   for (const auto& k : study.inputs) out << ',' << k;
   out << ",status,stop_reason,exit_code,converged,iterations,evaluations,wall_time_s,gradient_inf_norm,"

@@ -160,7 +160,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                           {"relative_change_local", r.e_local}}},
                         {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
                         {"pinned_edges", geometry::flat_hinges(g)},  // docs/model.md §6: edges stuck on the |θ| kink
-                        // The model has no self-avoidance: deep cups and tubes may pass through themselves.
+                        // Without terms.contact deep cups and tubes may pass through themselves.
                         {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
                         {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
                         {"energy", energy},

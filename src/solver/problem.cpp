@@ -91,6 +91,10 @@ energy::Model::RankOnes Problem::gauss_newton(std::span<const double> x, energy:
   return model_->gauss_newton(x, local, mask);
 }
 
+void Problem::curvature(std::span<const double> x, energy::BlockSink& local, unsigned mask) {
+  model_->curvature(x, local, mask);
+}
+
 double Problem::linear_energy(const energy::Evaluation& e) const {
   double sum = 0;
   for (std::size_t i = 0; i < model_->terms().size(); ++i)

@@ -75,6 +75,8 @@ class Problem {
   /// The Gauss–Newton approximation of ∇²U at x (energy::Model::gauss_newton): shared by the
   /// L-BFGS preconditioner and Ipopt's Hessian.
   energy::Model::RankOnes gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
+  /// What the terms that state it add beyond Gauss–Newton (energy::Model::curvature).
+  void curvature(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
 
  private:
   energy::Model* model_;

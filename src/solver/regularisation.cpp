@@ -3,6 +3,7 @@
 #include <chrono>
 #include <memory>
 
+#include "energy/registry.h"
 #include "mesh/equiangulation.h"
 #include "mesh/mesh_quality.h"
 #include "mesh/tangential_relaxation.h"
@@ -39,6 +40,38 @@ Result run_on(const mesh::TriMesh& mesh, const energy::ModelParams& params, cons
   all.line_search_restarts += r.line_search_restarts;
   all.history.insert(all.history.end(), r.history.begin(), r.history.end());
   return r;
+}
+
+// Moves x along the normals onto A = A0 and V = V0: Gauss–Newton on the two constraints,
+// dx = −Jᵀ(JJᵀ)⁻¹c with J their normal-projected gradients. Ipopt after the lbfgs cycles starts
+// from their penalty solution, which misses A0 and V0 by ~1e-4 relative; from there Ipopt's filter
+// accepted steps that mend that at any cost in energy (its first moved vertices by 0.35 µm and
+// the shape was lost within 20 iterations, level 4, v = 0.6). From the constraint surface it cannot.
+void restore_area_and_volume(const mesh::TriMesh& mesh, const energy::ModelParams& p, std::vector<double>& x) {
+  const std::vector<double> frame = mesh::vertex_normals(mesh, x);
+  const std::unique_ptr<energy::GlobalMeasure> q[2] = {energy::info(energy::Property::TotalArea).make_measure(p),
+                                                       energy::info(energy::Property::Volume).make_measure(p)};
+  const double target[2] = {p.A0, p.V0};
+  geometry::Geometry g(mesh);
+  std::vector<double> J[2] = {std::vector<double>(x.size()), std::vector<double>(x.size())};
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    g.update(x, geometry::kAreas | geometry::kVolume);
+    double c[2];
+    for (int k = 0; k < 2; ++k) {
+      c[k] = q[k]->value(g) - target[k];
+      q[k]->gradient(g, J[k]);
+      for (std::size_t v = 0; v < frame.size(); v += 3) {
+        const double along = J[k][v] * frame[v] + J[k][v + 1] * frame[v + 1] + J[k][v + 2] * frame[v + 2];
+        for (int i = 0; i < 3; ++i) J[k][v + i] = along * frame[v + i];
+      }
+    }
+    double G[3] = {0, 0, 0};  // JJᵀ: (0,0), (0,1), (1,1)
+    for (std::size_t i = 0; i < x.size(); ++i)
+      G[0] += J[0][i] * J[0][i], G[1] += J[0][i] * J[1][i], G[2] += J[1][i] * J[1][i];
+    const double det = G[0] * G[2] - G[1] * G[1];
+    const double y0 = (G[2] * c[0] - G[1] * c[1]) / det, y1 = (G[0] * c[1] - G[1] * c[0]) / det;
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] -= y0 * J[0][i] + y1 * J[1][i];
+  }
 }
 
 }  // namespace
@@ -96,7 +129,9 @@ Result solve_regularised(const energy::Model& model, const std::vector<double>& 
   std::string note;
   if (o.method == Method::Ipopt && r.converged) {
     note = "lbfgs cycles: " + std::to_string(all.evaluations) + " evaluations (converged); ";
-    r = run_on(*mesh, model.params(), r.x, Method::Ipopt, o, later, all);
+    std::vector<double> feasible = r.x;
+    restore_area_and_volume(*mesh, model.params(), feasible);
+    r = run_on(*mesh, model.params(), feasible, Method::Ipopt, o, later, all);
   }
   report.min_angle_end = min_angle(*mesh, r.x);
   if (r.stop_reason == "mesh_quality")

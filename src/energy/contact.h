@@ -1,0 +1,41 @@
+#pragma once
+// Self-avoidance (terms.contact, off unless a scene names it): a short-range repulsion between a
+// vertex and every face of another part of the membrane, U = Σ_(v,t) kc φ(d_vt/δ) over the pairs
+// closer than δ, with d_vt the distance from x_v to triangle t and φ(s) = (1 − s)³/s. φ and its
+// first two derivatives vanish at s = 1, so the term switches on smoothly (C²); it grows as 1/s
+// towards contact, so a minimiser cannot push one sheet through another. A face is "another part"
+// when none of its vertices is within two edges of v: on a smooth surface those are at least
+// ~3 edge lengths away along the membrane, far beyond δ (docs/model.md §14).
+#include <vector>
+
+#include "energy/term.h"
+
+namespace rbc::energy {
+
+class Contact final : public Term {
+ public:
+  /// kc (ε) and the range δ (µm).
+  Contact(const mesh::TriMesh& mesh, double kc, double range);
+  Property property() const override { return Property::Contact; }
+  LawKind law() const override { return LawKind::Barrier; }
+  unsigned needs() const override { return geometry::kCoordinates; }
+  double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override;
+  LimitUsage limit_usage(const Geometry&) const override { return {}; }
+  /// Each pair's kc φ″ ∇d∇dᵀ (φ″ > 0 inside the range) replaced by its dominating block diagonal,
+  /// 4 kc φ″ ∇_a d ∇_a dᵀ on each of the pair's four vertices a: the pairs change as the shape
+  /// does, the solvers' sparse patterns do not, and the diagonal keeps the preconditioner positive
+  /// definite (Σ_a g_a·y_a)² ≤ 4 Σ_a (g_a·y_a)².
+  void gauss_newton(const Geometry& g, BlockSink& out) const override;
+  void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const override;
+  /// Pairs closer than δ at the geometry's coordinates.
+  int pairs_in_range(const Geometry& g) const;
+
+ private:
+  // Calls f(v, t, d, beta, u) for every pair in range, u = (x_v − q)/d the unit separation.
+  template <class F>
+  void for_each_pair(const Geometry& g, F&& f) const;
+  double kc_, range_;
+  std::vector<int> ring_begin_, ring_;  // per vertex, sorted: the vertices within two edges
+};
+
+}  // namespace rbc::energy

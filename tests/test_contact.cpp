@@ -1,0 +1,175 @@
+// Self-avoidance: the point–triangle distance, the contact term's gradient, its Gauss–Newton
+// blocks and its pair search, each against a route that does not use the code under test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "energy/contact.h"
+#include "energy/gradient_check.h"
+#include "geometry/point_triangle.h"
+#include "support_dense_sink.h"
+#include "support_meshes.h"
+
+using namespace rbc;
+
+namespace {
+
+// Two sheets 0.1 µm apart: an oblate ellipsoid 2 µm across, flattened to 0.05 µm half-thickness.
+struct Flat {
+  mesh::Surface s = mesh::ellipsoid(2, 1.0, 1.0, 0.05);
+  std::vector<double> x;
+  Flat() : x(s.x) { mesh::perturb(x, 0.005, 7); }
+};
+
+constexpr double kRange = 0.2;
+
+energy::ModelParams contact_only() {
+  energy::ModelParams p = test::only(energy::Property::Contact, energy::LawKind::Barrier);
+  p.kc = 2, p.contact_range = kRange;
+  return p;
+}
+
+// The vertices within two edges of v, from the edge list.
+std::set<int> two_ring(const mesh::TriMesh& m, int v) {
+  std::set<int> one = {v};
+  for (const mesh::Edge& e : m.edges())
+    if (e.v1 == v || e.v2 == v) one.insert(e.v1 == v ? e.v2 : e.v1);
+  std::set<int> two = one;
+  for (const mesh::Edge& e : m.edges())
+    if (one.count(e.v1) || one.count(e.v2)) two.insert(e.v1), two.insert(e.v2);
+  return two;
+}
+
+double distance(const double* p, const double* a, const double* b, const double* c) {
+  const geometry::Nearest n = geometry::nearest_point(p, a, b, c);
+  return std::hypot(p[0] - n.q[0], p[1] - n.q[1], p[2] - n.q[2]);
+}
+
+}  // namespace
+
+// Against the smallest distance over a fine grid of barycentric points (a brute-force route): the
+// region logic gives the nearest point to within the grid's spacing, never farther than a sample.
+TEST(NearestPoint, IsTheClosestPointOfTheTriangle) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  const double a[3] = {0, 0, 0}, b[3] = {1, 0.1, 0}, c[3] = {0.3, 0.9, 0.2};
+  for (int trial = 0; trial < 200; ++trial) {
+    const double p[3] = {u(rng), u(rng), u(rng)};
+    const geometry::Nearest n = geometry::nearest_point(p, a, b, c);
+    EXPECT_NEAR(n.beta[0] + n.beta[1] + n.beta[2], 1.0, 1e-12);
+    for (double w : n.beta) EXPECT_GE(w, -1e-12);
+    double best = INFINITY;
+    const int steps = 300;
+    for (int i = 0; i <= steps; ++i)
+      for (int j = 0; i + j <= steps; ++j) {
+        const double wb = static_cast<double>(i) / steps, wc = static_cast<double>(j) / steps, wa = 1 - wb - wc;
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += std::pow(p[k] - (wa * a[k] + wb * b[k] + wc * c[k]), 2);
+        best = std::min(best, std::sqrt(d2));
+      }
+    const double d = distance(p, a, b, c);
+    EXPECT_LE(d, best + 1e-12);
+    EXPECT_GT(d, best - 5e-3);  // the grid's spacing is ~1/300 of an edge
+  }
+}
+
+TEST(Contact, GradientMatchesFiniteDifferencesAndTaylor) {
+  const Flat f;
+  energy::Model model(f.s.mesh, f.x, contact_only(), true);
+  ASSERT_EQ(model.terms().size(), 1u);
+  const auto& term = dynamic_cast<const energy::Contact&>(*model.terms()[0]);
+  model.evaluate(f.x);
+  EXPECT_GT(term.pairs_in_range(model.geometry()), 100);
+  const energy::GradientCheck c = energy::check_gradient(model, f.x, 0);
+  // 3.5e-6 measured, not 1e-9: the distance to a triangle is C¹ only where the nearest point moves
+  // from the inside to an edge or corner, and the 5-point stencil crosses such boundaries. A wrong
+  // gradient term is off by O(1).
+  EXPECT_LT(c.fd_rel_error, 2e-5);
+  EXPECT_NEAR(c.taylor_slope, 2.0, 0.1);
+}
+
+// The pairs the cell search finds are exactly the brute-force pairs (every vertex against every
+// face none of whose vertices is within two edges), and the energy is their sum of kc φ(d/δ); the
+// Gauss–Newton blocks are 4 kc φ″/δ² ∇_a d ∇_a dᵀ on each pair's vertices, with ∇d by central
+// differences of the distance.
+TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
+  const Flat f;
+  const energy::ModelParams p = contact_only();
+  energy::Model model(f.s.mesh, f.x, p, true);
+  const mesh::TriMesh& m = f.s.mesh;
+  const int n = model.dimension();
+  std::vector<double> expected(static_cast<std::size_t>(n) * n, 0.0);
+  double energy = 0;
+  int pairs = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    const std::set<int> near = two_ring(m, v);
+    for (const mesh::Face& t : m.faces()) {
+      if (near.count(t[0]) || near.count(t[1]) || near.count(t[2])) continue;
+      const int ids[4] = {v, t[0], t[1], t[2]};
+      std::vector<double> y = f.x;
+      auto d_at = [&] { return distance(&y[3 * v], &y[3 * t[0]], &y[3 * t[1]], &y[3 * t[2]]); };
+      const double d = d_at();
+      if (d >= kRange) continue;
+      ++pairs;
+      const double s = d / kRange;
+      energy += p.kc * std::pow(1 - s, 3) / s;
+      const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
+      for (int a = 0; a < 4; ++a) {
+        double g[3];
+        for (int k = 0; k < 3; ++k) {
+          const double keep = y[3 * ids[a] + k], h = 1e-7;
+          y[3 * ids[a] + k] = keep + h;
+          const double up = d_at();
+          y[3 * ids[a] + k] = keep - h;
+          g[k] = (up - d_at()) / (2 * h);
+          y[3 * ids[a] + k] = keep;
+        }
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            expected[static_cast<std::size_t>(3 * ids[a] + r) * n + 3 * ids[a] + c] += w * g[r] * g[c];
+      }
+    }
+  }
+  ASSERT_GT(pairs, 100);
+  const energy::Evaluation e = model.evaluate(f.x);
+  EXPECT_NEAR(e.total, energy, 1e-10 * energy);
+  EXPECT_EQ(dynamic_cast<const energy::Contact&>(*model.terms()[0]).pairs_in_range(model.geometry()), pairs);
+  test::DenseSink sink(n);
+  model.gauss_newton(f.x, sink);
+  double scale = 0, worst = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    scale = std::max(scale, std::abs(expected[k])), worst = std::max(worst, std::abs(sink.H[k] - expected[k]));
+  EXPECT_LT(worst / scale, 1e-6);
+}
+
+// Off by default, and then not in the model at all: an absent term costs nothing.
+TEST(Contact, IsOffUnlessNamedAndThenAbsent) {
+  const energy::ModelParams p;
+  EXPECT_FALSE(p.on(energy::Property::Contact));
+  const test::PerturbedSfs m(2, 0.0);
+  energy::Model model(m.sfs.mesh, m.sfs.x, p, true);
+  for (const auto& t : model.terms()) EXPECT_NE(t->property(), energy::Property::Contact);
+}
+
+// On a smooth closed surface nothing is in range: the two-ring exclusion keeps a sheet from
+// repelling itself, so switching the term on changes neither energy nor gradient of the SFS.
+TEST(Contact, ASmoothSurfaceIsOutOfRange) {
+  const test::PerturbedSfs m(3, 0.0);
+  energy::ModelParams p = contact_only();
+  p.contact_range = 0;  // half the mean edge
+  energy::Model model(m.sfs.mesh, m.sfs.x, p, true);
+  model.evaluate(m.x);
+  EXPECT_EQ(dynamic_cast<const energy::Contact&>(*model.terms()[0]).pairs_in_range(model.geometry()), 0);
+  EXPECT_EQ(model.evaluate(m.x).total, 0.0);
+}
+
+TEST(Contact, NonPositiveStrengthIsRefusedByKey) {
+  energy::ModelParams p = contact_only();
+  p.kc = 0;
+  bool named = false;
+  for (const energy::ParamIssue& i : energy::validate(p)) named |= i.key == "moduli.kc";
+  EXPECT_TRUE(named);
+}
