@@ -31,13 +31,14 @@ add_library(rbc_warnings INTERFACE)
 target_compile_options(rbc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                        $<$<BOOL:${RBC_WARNINGS_AS_ERRORS}>:-Werror>)
 
-# The code version recorded in every output.
-execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RBC_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RBC_GIT_DESCRIBE)
-  set(RBC_GIT_DESCRIBE "unknown")
-endif()
+# The code version recorded in every output: the release in version.h, the commit in a source
+# regenerated at every build (at configure time too, so that it exists before the first build).
 configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.h @ONLY)
+set(RBC_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/util/version.cpp)
+set(RBC_DESCRIBE_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${RBC_VERSION_SOURCE} -P
+                      ${CMAKE_SOURCE_DIR}/cmake/git_describe.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${RBC_DESCRIBE_ARGS})
+add_custom_target(rbc_git_describe COMMAND ${CMAKE_COMMAND} ${RBC_DESCRIBE_ARGS} BYPRODUCTS ${RBC_VERSION_SOURCE})
 
 add_subdirectory(src)
 include(cmake/install.cmake)

@@ -25,7 +25,9 @@ add_library(rbc_core STATIC
   energy/load_patches.cpp
   energy/model.cpp
   energy/gradient_check.cpp
+  ${RBC_VERSION_SOURCE}
 )
+add_dependencies(rbc_core rbc_git_describe)
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
 if(RBC_OPENMP)

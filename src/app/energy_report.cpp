@@ -36,7 +36,7 @@ int energy(const SceneArgs& a, bool continued) {
                      {"limit_element", u.element}});
   }
   const nlohmann::json measures = io::measures_json(sm);
-  nlohmann::json out = {{"version", std::string(kVersion) + " (" + kGitDescribe + ")"},
+  nlohmann::json out = {{"version", version()},
                         {"scene", s.source},
                         {"units", "simulation: length µm, energy ε = 4.142e-21 J, gradient ε/µm"},
                         {"vertices", model.mesh().num_vertices()},

@@ -22,7 +22,7 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 int main(int argc, char** argv) {
   using namespace rbc::app;
   CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
-  app.set_version_flag("--version", std::string(rbc::kVersion) + " (" + rbc::kGitDescribe + ")");
+  app.set_version_flag("--version", rbc::version());
   app.require_subcommand(1);
 
   SceneArgs coef, en, grad, cfg;

@@ -590,7 +590,7 @@ Scene default_scene(const std::vector<std::string>& overrides) {
 
 std::string to_toml(const Scene& s, bool with_docs) {
   std::ostringstream out;
-  out << "# rbcshape " << kVersion << " (" << kGitDescribe << ")\n";
+  out << "# rbcshape " << version() << "\n";
   out << (with_docs
               ? "# Default scene: the paper's default parameter set (Table III bold values, docs/model.md §1.1).\n"
                 "# Every number is in the units named by `units`; [unit; SI unit] is given per key.\n"

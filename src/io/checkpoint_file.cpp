@@ -34,7 +34,7 @@ void write_checkpoint(const std::string& path, const solver::Checkpoint& c, int 
                                  {"v", c.v.size()},
                                  {"x_previous", c.x_previous.size()},
                                  {"faces", c.faces.size()},
-                                 {"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
+                                 {"rbcshape", version()},
                                  {"units", "µm, τ; doubles little-endian"}};
   std::string out = std::string(kMagic) + "\n" + header.dump() + "\n";
   append(out, c.x);

@@ -66,7 +66,7 @@ nlohmann::json read_summary(const std::string& run_dir) {
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,
                    const std::vector<CaseOutcome>& outcomes) {
   std::ostringstream out;
-  out << "# rbcshape " << kVersion << " (" << kGitDescribe << ") sweep of " << study.source << "\n";
+  out << "# rbcshape " << version() << " sweep of " << study.source << "\n";
   out << "# units: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, time s;"
          " each case's resolved config is cases/<case>/config.toml\n";
   std::vector<nlohmann::json> summaries;

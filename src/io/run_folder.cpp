@@ -137,7 +137,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
-  nlohmann::json out = {{"rbcshape", std::string(kVersion) + " (" + kGitDescribe + ")"},
+  nlohmann::json out = {{"rbcshape", version()},
                         {"units",
                          "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, force "
                          "ε/µm (1 pN = 241.43 ε/µm)"},

@@ -161,7 +161,7 @@ PYBIND11_MODULE(rbcshape, m) {
   m.doc() =
       "rbcshape: equilibrium shapes of red blood cells (Tan's nonlinear ADE model). Units: length µm, "
       "energy ε = 4.142e-21 J, gradient ε/µm.";
-  m.attr("__version__") = std::string(rbc::kVersion) + " (" + rbc::kGitDescribe + ")";
+  m.attr("__version__") = rbc::version();
   // Bad input (a config key, a file, a value) carries the command line's "file:line: key: what".
   py::register_exception<rbc::InputError>(m, "InputError", PyExc_ValueError);
 
