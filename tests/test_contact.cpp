@@ -10,6 +10,8 @@
 #include "energy/contact.h"
 #include "energy/gradient_check.h"
 #include "geometry/point_triangle.h"
+#include "mesh/cgal_tools.h"
+#include "solver/solver.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
 
@@ -102,7 +104,7 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
   const mesh::TriMesh& m = f.s.mesh;
   const int n = model.dimension();
   std::vector<double> expected(static_cast<std::size_t>(n) * n, 0.0);
-  double energy = 0;
+  double energy = 0, nearest = kRange;
   int pairs = 0;
   for (int v = 0; v < m.num_vertices(); ++v) {
     const std::set<int> near = two_ring(m, v);
@@ -114,6 +116,7 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
       const double d = d_at();
       if (d >= kRange) continue;
       ++pairs;
+      nearest = std::min(nearest, d);
       const double s = d / kRange;
       energy += p.kc * std::pow(1 - s, 3) / s;
       const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
@@ -136,7 +139,9 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
   ASSERT_GT(pairs, 100);
   const energy::Evaluation e = model.evaluate(f.x);
   EXPECT_NEAR(e.total, energy, 1e-10 * energy);
-  EXPECT_EQ(dynamic_cast<const energy::Contact&>(*model.terms()[0]).pairs_in_range(model.geometry()), pairs);
+  const auto& term = dynamic_cast<const energy::Contact&>(*model.terms()[0]);
+  EXPECT_EQ(term.pairs_in_range(model.geometry()), pairs);
+  EXPECT_NEAR(term.step_bound(model.geometry()), 0.45 * nearest, 1e-15);
   test::DenseSink sink(n);
   model.gauss_newton(f.x, sink);
   double scale = 0, worst = 0;
@@ -172,4 +177,26 @@ TEST(Contact, NonPositiveStrengthIsRefusedByKey) {
   bool named = false;
   for (const energy::ParamIssue& i : energy::validate(p)) named |= i.key == "moduli.kc";
   EXPECT_TRUE(named);
+}
+
+// Two sheets 0.3 µm apart squeezed together (a volume target of 1e-3 µm³ under a stiff penalty;
+// springs hold the mesh) for 300 evaluations: they come into range and stop short of each other,
+// with no crossing face pair. Without the step bound the barrier alone let S III's invagination
+// through its wall (docs/model.md §14), and here (the bound switched off by hand: 296 crossings).
+TEST(Contact, SqueezedSheetsDoNotPassThroughEachOther) {
+  const mesh::Surface s = mesh::ellipsoid(3, 1.0, 1.0, 0.15);
+  energy::ModelParams p = contact_only();
+  for (energy::Property q : {energy::Property::Spring, energy::Property::Bending, energy::Property::Volume})
+    p.set_law(q, energy::LawKind::Quadratic);  // springs hold the mesh; the volume penalty squeezes
+  p.kb = 1, p.V0 = 1e-3, p.kv = 1e3, p.contact_range = 0.1;
+  energy::Model model(s.mesh, s.x, p, true);
+  solver::Options o;
+  o.max_evaluations = 300;
+  const solver::Result r = solver::solve(model, s.x, o);
+  EXPECT_LT(model.evaluate(r.x).total, model.evaluate(s.x).total);
+  EXPECT_EQ(mesh::count_self_intersections(s.mesh, r.x), 0);
+  model.evaluate(r.x);
+  const auto& term = dynamic_cast<const energy::Contact&>(*model.terms().back());  // in Property order
+  EXPECT_GT(term.pairs_in_range(model.geometry()), 10);                            // the sheets were pushed into range
+  EXPECT_GT(term.step_bound(model.geometry()), 0);
 }

@@ -20,13 +20,15 @@ double d2phi(double s) {
   return 2 / (s * s * s) - 2;
 }
 
-// The faces sorted by the cell of their centroid, on a grid whose cells are at least δ plus the
-// largest centroid-to-corner distance wide: a face within δ of a vertex then lies in the vertex's
-// cell or one of its 26 neighbours. Sorting (not hashing) keeps the search deterministic.
+// The faces binned by the cell of their centroid (counting sort: cell_begin/cell_faces), on a grid
+// whose cells are at least δ + reach wide, reach the largest centroid-to-corner distance: a face
+// within δ of a vertex then lies in the vertex's cell or one of its 26 neighbours. Cells are
+// widened if need be so that there are at most ~4 per face (a flat sheet in a large box).
 struct FaceGrid {
-  double origin[3], cell;
+  double origin[3], cell, reach;  // cell ≥ δ + reach (widened cells keep it)
   long dims[3];
-  std::vector<std::pair<long, int>> faces;  // (cell key, face), sorted
+  std::vector<int> cell_begin, cell_faces;
+  std::vector<double> centroid;
 
   long key(long i, long j, long k) const { return (i * dims[1] + j) * dims[2] + k; }
   std::array<long, 3> cell_of(const double* p) const {
@@ -43,22 +45,38 @@ FaceGrid face_grid(const mesh::TriMesh& m, std::span<const double> x, double ran
   for (int v = 0; v < m.num_vertices(); ++v)
     for (int k = 0; k < 3; ++k)
       grid.origin[k] = std::min(grid.origin[k], x[3 * v + k]), hi[k] = std::max(hi[k], x[3 * v + k]);
-  std::vector<double> centroid(3 * m.num_faces());
-  double reach = 0;
-  for (int t = 0; t < m.num_faces(); ++t) {
+  const int nf = m.num_faces();
+  grid.centroid.resize(3 * nf);
+  grid.reach = 0;
+  for (int t = 0; t < nf; ++t) {
     const mesh::Face& f = m.faces()[t];
-    double* c = &centroid[3 * t];
+    double* c = &grid.centroid[3 * t];
     for (int k = 0; k < 3; ++k) c[k] = (x[3 * f[0] + k] + x[3 * f[1] + k] + x[3 * f[2] + k]) / 3;
-    for (int v : f) reach = std::max(reach, std::hypot(x[3 * v] - c[0], x[3 * v + 1] - c[1], x[3 * v + 2] - c[2]));
+    for (int v : f) {
+      const double r0 = x[3 * v] - c[0], r1 = x[3 * v + 1] - c[1], r2 = x[3 * v + 2] - c[2];
+      grid.reach = std::max(grid.reach, r0 * r0 + r1 * r1 + r2 * r2);
+    }
   }
-  grid.cell = range + reach;
-  for (int k = 0; k < 3; ++k) grid.dims[k] = static_cast<long>((hi[k] - grid.origin[k]) / grid.cell) + 1;
-  grid.faces.resize(m.num_faces());
-  for (int t = 0; t < m.num_faces(); ++t) {
-    const std::array<long, 3> c = grid.cell_of(&centroid[3 * t]);
-    grid.faces[t] = {grid.key(c[0], c[1], c[2]), t};
+  grid.reach = std::sqrt(grid.reach);
+  grid.cell = range + grid.reach;
+  auto cells = [&] {
+    long n = 1;
+    for (int k = 0; k < 3; ++k) n *= grid.dims[k] = static_cast<long>((hi[k] - grid.origin[k]) / grid.cell) + 1;
+    return n;
+  };
+  while (cells() > 4L * nf + 64) grid.cell *= 1.25;
+  const long n = cells();
+  grid.cell_begin.assign(n + 1, 0);
+  std::vector<long> key_of(nf);
+  for (int t = 0; t < nf; ++t) {
+    const std::array<long, 3> c = grid.cell_of(&grid.centroid[3 * t]);
+    key_of[t] = grid.key(c[0], c[1], c[2]);
+    ++grid.cell_begin[key_of[t] + 1];
   }
-  std::sort(grid.faces.begin(), grid.faces.end());
+  for (long k = 0; k < n; ++k) grid.cell_begin[k + 1] += grid.cell_begin[k];
+  grid.cell_faces.resize(nf);
+  std::vector<int> fill(grid.cell_begin.begin(), grid.cell_begin.end() - 1);
+  for (int t = 0; t < nf; ++t) grid.cell_faces[fill[key_of[t]]++] = t;  // ascending t in each cell
   return grid;
 }
 
@@ -87,26 +105,31 @@ void Contact::for_each_pair(const Geometry& g, F&& f) const {
   const mesh::TriMesh& m = g.mesh();
   const std::span<const double> x = g.x();
   const FaceGrid grid = face_grid(m, x, range_);
+  const double bound2 = (range_ + grid.reach) * (range_ + grid.reach);
+  std::vector<int> near(m.num_vertices(), -1);  // near[w] == v: w is within two edges of v
   for (int v = 0; v < m.num_vertices(); ++v) {
     const double* p = &x[3 * v];
     const std::array<long, 3> c = grid.cell_of(p);
-    const int* near = ring_.data() + ring_begin_[v];
-    const int* near_end = ring_.data() + ring_begin_[v + 1];
+    for (int k = ring_begin_[v]; k < ring_begin_[v + 1]; ++k) near[ring_[k]] = v;  // v's two-ring
     for (long i = std::max(0L, c[0] - 1); i <= std::min(grid.dims[0] - 1, c[0] + 1); ++i)
       for (long j = std::max(0L, c[1] - 1); j <= std::min(grid.dims[1] - 1, c[1] + 1); ++j)
         for (long k = std::max(0L, c[2] - 1); k <= std::min(grid.dims[2] - 1, c[2] + 1); ++k) {
           const long key = grid.key(i, j, k);
-          auto it = std::lower_bound(grid.faces.begin(), grid.faces.end(), std::pair<long, int>{key, -1});
-          for (; it != grid.faces.end() && it->first == key; ++it) {
-            const mesh::Face& face = m.faces()[it->second];
-            if (std::any_of(face.begin(), face.end(), [&](int w) { return std::binary_search(near, near_end, w); }))
-              continue;
+          for (int e = grid.cell_begin[key]; e < grid.cell_begin[key + 1]; ++e) {
+            const int t = grid.cell_faces[e];
+            // No point of the face is nearer than its centroid less the reach: most candidates
+            // end here, before the ring test and the nearest point.
+            const double* ct = &grid.centroid[3 * t];
+            const double c0 = p[0] - ct[0], c1 = p[1] - ct[1], c2 = p[2] - ct[2];
+            if (c0 * c0 + c1 * c1 + c2 * c2 >= bound2) continue;
+            const mesh::Face& face = m.faces()[t];
+            if (near[face[0]] == v || near[face[1]] == v || near[face[2]] == v) continue;
             const geometry::Nearest n = geometry::nearest_point(p, &x[3 * face[0]], &x[3 * face[1]], &x[3 * face[2]]);
             const double u[3] = {p[0] - n.q[0], p[1] - n.q[1], p[2] - n.q[2]};
             const double d = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
             if (d >= range_) continue;
             const double unit[3] = {u[0] / d, u[1] / d, u[2] / d};
-            f(v, it->second, d, n.beta, unit);
+            f(v, t, d, n.beta, unit);
           }
         }
   }
@@ -157,6 +180,12 @@ void Contact::vertex_energies(const Geometry& g, std::vector<double>& pv) const 
     pv[v] += u / 2;
     for (int i = 0; i < 3; ++i) pv[g.mesh().faces()[t][i]] += beta[i] * u / 2;
   });
+}
+
+double Contact::step_bound(const Geometry& g) const {
+  double nearest = range_;
+  for_each_pair(g, [&nearest](int, int, double d, const double*, const double*) { nearest = std::min(nearest, d); });
+  return 0.45 * nearest;
 }
 
 int Contact::pairs_in_range(const Geometry& g) const {

@@ -27,6 +27,10 @@ class Contact final : public Term {
   /// definite (Σ_a g_a·y_a)² ≤ 4 Σ_a (g_a·y_a)².
   void gauss_newton(const Geometry& g, BlockSink& out) const override;
   void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const override;
+  /// 0.45 × the smallest pair distance (δ when none is in range): the distance of a pair changes by
+  /// at most twice the largest vertex displacement, so no pair reaches d = 0 within such a step.
+  /// A barrier alone does not stop a pushed sheet: steps jumped it (S III, 20 crossings).
+  double step_bound(const Geometry& g) const override;
   /// Pairs closer than δ at the geometry's coordinates.
   int pairs_in_range(const Geometry& g) const;
 
@@ -35,7 +39,7 @@ class Contact final : public Term {
   template <class F>
   void for_each_pair(const Geometry& g, F&& f) const;
   double kc_, range_;
-  std::vector<int> ring_begin_, ring_;  // per vertex, sorted: the vertices within two edges
+  std::vector<int> ring_begin_, ring_;  // per vertex: the vertices within two edges
 };
 
 }  // namespace rbc::energy

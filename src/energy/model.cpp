@@ -88,4 +88,11 @@ void Model::curvature(std::span<const double> x, BlockSink& local, unsigned mask
     if (mask & (1u << i)) terms_[i]->curvature(geom_, local);
 }
 
+double Model::step_bound(std::span<const double> x) {
+  if (!geom_.current_at(x, needs_)) geom_.update(x, needs_);  // usually current: x was just evaluated
+  double bound = INFINITY;
+  for (const auto& t : terms_) bound = std::min(bound, t->step_bound(geom_));
+  return bound;
+}
+
 }  // namespace rbc::energy

@@ -56,6 +56,8 @@ class Model {
   RankOnes gauss_newton(std::span<const double> x, BlockSink& local, unsigned mask = ~0u);
   /// The terms' curvature beyond Gauss–Newton (Term::curvature), where a term states it.
   void curvature(std::span<const double> x, BlockSink& local, unsigned mask = ~0u);
+  /// The smallest of the terms' step bounds at x (Term::step_bound; +inf when none has one).
+  double step_bound(std::span<const double> x);
 
   /// The geometry of the last evaluation (for measures and diagnostics).
   const geometry::Geometry& geometry() const { return geom_; }

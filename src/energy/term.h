@@ -72,6 +72,9 @@ class Term {
   /// Hessian, for a term that states it; nothing otherwise. Indefinite in general: for Newton
   /// steps that need more than Gauss–Newton's (Ipopt on the fluid vesicle, docs/model.md §13).
   virtual void curvature(const Geometry&, BlockSink&) const {}
+  /// The largest distance any vertex may move in one step from this geometry without breaking
+  /// what the term guarantees (self-avoidance: no pair crosses within a step); +inf for the rest.
+  virtual double step_bound(const Geometry&) const { return INFINITY; }
   /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
   /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
   virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;

@@ -9,6 +9,14 @@
 namespace rbc::solver {
 namespace {
 
+// The largest Euclidean displacement of a vertex along d (3 per vertex).
+double largest_displacement(const std::vector<double>& d) {
+  double m = 0;
+  for (std::size_t i = 0; i + 2 < d.size(); i += 3)
+    m = std::max(m, d[i] * d[i] + d[i + 1] * d[i + 1] + d[i + 2] * d[i + 2]);
+  return std::sqrt(m);
+}
+
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
   for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
@@ -123,7 +131,10 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
     }
     // Weak-Wolfe bracketing line search; an approximate-Wolfe step is accepted when the change
     // in f is at round-off, where Armijo can no longer be decided (src/solver/README.md).
-    double lo = 0, hi = INFINITY, a = std::min(1.0, step_cap / std::max(inf_norm(d), 1e-300));
+    // A term may bound how far a vertex moves in one step (self-avoidance: no pair may cross
+    // within it); a step at that bound that still wants to be longer is taken as it is.
+    const double a_max = problem.step_bound(x) / std::max(largest_displacement(d), 1e-300);
+    double lo = 0, hi = INFINITY, a = std::min({1.0, step_cap / std::max(inf_norm(d), 1e-300), a_max});
     bool accepted = false;
     energy::Evaluation en;
     for (int ls = 0; ls < 40 && !accepted; ++ls) {
@@ -137,11 +148,11 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       // (they are so only that the search can bracket): every accepted iterate is inside every limit.
       else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd || problem.worst_limit(xn).fraction >= 1)
         hi = a;
-      else if (gnd < c2 * gd)
+      else if (gnd < c2 * gd && a < a_max)
         lo = a;
       else
         accepted = true;
-      if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * a;
+      if (!accepted) a = std::isfinite(hi) ? 0.5 * (lo + hi) : std::min(2 * a, a_max);
     }
     if (!accepted && !restarted && o.line_search_restart) {
       // Against a barrier the curvature pairs and the preconditioner describe the energy away

@@ -32,8 +32,12 @@ const Case& case_at(int level) {
 energy::ModelParams params(energy::TermForm form, int only = -1) {
   energy::ModelParams p;
   energy::set_form(p, form);
+  if (only < 0) return p;
   for (const auto& i : energy::properties())
-    if (only >= 0 && static_cast<int>(i.property) != only) p.set_law(i.property, energy::LawKind::Off);
+    if (static_cast<int>(i.property) != only)
+      p.set_law(i.property, energy::LawKind::Off);
+    else if (i.external)  // off by default
+      p.set_law(i.property, i.classic);
   return p;
 }
 
@@ -49,6 +53,18 @@ void BM_Evaluate(benchmark::State& state) {
   const auto form = static_cast<energy::TermForm>(state.range(1));
   energy::Model model(c.sfs.mesh, c.sfs.x, params(form, static_cast<int>(state.range(2))), true);
   std::vector<double> g(state.range(3) ? model.dimension() : 0);
+  for (auto _ : state) benchmark::DoNotOptimize(model.evaluate(c.x, g).total);
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+// The self-avoidance search alone (energy and gradient of terms.contact) at levels 3–7: on the SFS
+// no pair is in range, so this is the cost every evaluation pays for the grid and the candidate
+// faces; a flat ns_per_vertex is the near-linear cost the term promises.
+void BM_ContactSearch(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  energy::Model model(c.sfs.mesh, c.sfs.x,
+                      params(energy::TermForm::Nonlinear, static_cast<int>(energy::Property::Contact)), true);
+  std::vector<double> g(model.dimension());
   for (auto _ : state) benchmark::DoNotOptimize(model.evaluate(c.x, g).total);
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
@@ -96,6 +112,7 @@ void BM_PreconditionerApply(benchmark::State& state) {
 
 BENCHMARK(BM_Evaluate)->Apply(models)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Evaluate)->Name("BM_Term")->Apply(terms)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ContactSearch)->ArgName("level")->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PreconditionerBuild)
     ->ArgNames({"level", "full"})
     ->Args({3, 0})
