@@ -70,6 +70,8 @@ rbc_cli_test(run_stretched "load: F = 50 pN on 13 \\+ 13 patch vertices; D_A = 1
 rbc_cli_test(run_kink "lbfgs: converged \\(gradient\\).*stopped at the \\|θ\\| kink \\(stalled after [0-9]+ evaluations, [0-9]+ hinges at θ = 0\\); corner smoothing" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|moduli.ks=6000|--out|${CMAKE_CURRENT_BINARY_DIR}/kink")
 rbc_cli_exits(run_kink_off 3 "NOT CONVERGED \\(stalled\\)" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|moduli.ks=6000|--set|solver.kink_continuation=false|--out|${CMAKE_CURRENT_BINARY_DIR}/kink_off")
 rbc_cli_test(run_vesicle "lbfgs: converged \\(gradient\\).*fluid membrane: [0-9]+ lbfgs cycles on normal frames, [0-9]+ edge flips; smallest triangle angle ([2-9][0-9]|1[0-9][0-9])\\.[0-9]°" "${RBC}|run|${C}/vesicle/oblate_v060.toml|--no-plot|--set|targets.reduced_volume=0.92|--out|${CMAKE_CURRENT_BINARY_DIR}/vesicle")
+# The stomatocyte vesicle from its cup start, with self-avoidance: converges on the regularised mesh.
+rbc_cli_test(run_stomatocyte "lbfgs: converged \\(gradient\\).*fluid membrane: [0-9]+ lbfgs cycles" "${RBC}|run|${C}/vesicle/stomatocyte_v055.toml|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stomatocyte")
 rbc_cli_test(config_defaults "kad_prime = 180" "${RBC}|config|--defaults")
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number or a number with one of the units ε, eps, J, pJ" "${RBC}|energy|${D}/bad_wrong_type.toml")

@@ -9,6 +9,7 @@
 
 #include "config/scene.h"
 #include "config/scene_mesh.h"
+#include "geometry/totals.h"
 #include "mesh/mesh_io.h"
 #include "util/error.h"
 
@@ -185,6 +186,22 @@ TEST(Config, LoadSectionSwitchesTheLoadOnWithForcesInAnyUnit) {
 TEST(Config, ClassicAdeTermsAcceptZeroTarget) {
   // ΔA0 = 0 is meaningful for the quadratic (classic) ADE term; only the barrier needs ΔA0 > 0.
   EXPECT_EQ(refusal("[model]\nform = \"classic\"\n[targets]\ndA0 = 0.0\n"), "");
+}
+
+// The cup start: a unit sphere folded at height h loses twice the cap above h, so its reduced
+// volume is 1 − (1 − h)²(2 + h)/2 (continuum); the mesh's is within 0.02 of that, the area is the
+// reference's, and the folded cap stays inside (build_meshes refuses a self-intersecting start).
+TEST(SceneMeshes, CupStartHasTheFoldedSpheresReducedVolume) {
+  for (double h : {0.2, 0.38, 0.6}) {
+    SCOPED_TRACE("h " + std::to_string(h));
+    auto s = config::default_scene({"mesh.level=4", "start.shape=cup", "start.cup_height=" + std::to_string(h)});
+    const auto m = config::build_meshes(s);
+    const double A = geometry::total_area(m.reference.mesh, m.start),
+                 V = geometry::enclosed_volume(m.reference.mesh, m.start);
+    EXPECT_NEAR(A, geometry::total_area(m.reference.mesh, m.reference.x), 1e-9 * A);
+    EXPECT_NEAR(geometry::reduced_volume(A, V), 1 - (1 - h) * (1 - h) * (2 + h) / 2, 0.02);
+  }
+  EXPECT_NE(refusal("[start]\nshape = \"cup\"\ncup_height = 0.0\n"), "");
 }
 
 TEST(SceneMeshes, StartShapesShareTheReferenceConnectivity) {

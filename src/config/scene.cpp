@@ -309,11 +309,17 @@ const std::vector<Entry>& schema() {
         // start
         choice<StartShape>(
             "start.shape",
-            "initial shape: the reference mesh, its radial projection onto a sphere of equal area, or "
-            "a file with the same connectivity",
+            "initial shape: the reference mesh, its radial projection onto a sphere of equal area, that "
+            "sphere with the cap above start.cup_height folded inside (cup), or a file with the same connectivity",
             REF(start.shape),
-            std::vector<std::pair<std::string, StartShape>>{
-                {"reference", StartShape::Reference}, {"sphere", StartShape::Sphere}, {"file", StartShape::File}}),
+            std::vector<std::pair<std::string, StartShape>>{{"reference", StartShape::Reference},
+                                                            {"sphere", StartShape::Sphere},
+                                                            {"cup", StartShape::Cup},
+                                                            {"file", StartShape::File}}),
+        real("start.cup_height",
+             "cup: height of the fold plane above the sphere's centre, in radii; the cap above it is reflected "
+             "through it, inside the sphere (0.38 gives reduced volume 0.55 at level 4)",
+             Dim::None, REF(start.cup_height), 0, 1, true),
         word("start.file", "start mesh file for shape = file (same vertex count and faces as the reference)",
              REF(start.file), {}),
         real("start.perturb", "uniform random displacement amplitude per coordinate", Dim::Length, REF(start.perturb),

@@ -23,10 +23,12 @@ struct MeshSpec {
   int remesh_vertices = 0;  // > 0: CGAL isotropic remeshing to about this many vertices
 };
 
-/// Where the solver starts: the reference mesh, its projection onto a sphere, or a file.
-enum class StartShape { Reference, Sphere, File };
+/// Where the solver starts: the reference mesh, its projection onto a sphere, that sphere with its
+/// top cap folded inside (a cup: the start of a stomatocyte), or a file.
+enum class StartShape { Reference, Sphere, Cup, File };
 struct StartSpec {
   StartShape shape = StartShape::Reference;
+  double cup_height = 0.4;  // cup: the fold plane's height above the centre, in sphere radii
   std::string file;
   double perturb = 0;  // uniform noise amplitude per coordinate
   std::int64_t seed = 1;

@@ -36,6 +36,22 @@ std::vector<double> sphere_start(const mesh::Surface& ref) {
   return x;
 }
 
+// The sphere start with the cap above the plane z = c_z + h R folded inside, by reflection through
+// that plane: for 0 < h < 1 the folded cap lies within the sphere, so the cup does not pass through
+// itself; its reduced volume falls from 1 towards 0 as h does. The start of a stomatocyte, which
+// a minimiser does not find from the oblate reference.
+std::vector<double> cup_start(const mesh::Surface& ref, double h) {
+  std::vector<double> x = sphere_start(ref);
+  const int nv = ref.mesh.num_vertices();
+  double cz = 0;
+  for (int i = 0; i < nv; ++i) cz += x[3 * i + 2] / nv;
+  const double area = geometry::total_area(ref.mesh, x), fold = cz + h * std::sqrt(area / (4 * M_PI));
+  for (int i = 0; i < nv; ++i)
+    if (x[3 * i + 2] > fold) x[3 * i + 2] = 2 * fold - x[3 * i + 2];
+  mesh::rescale_to_area(ref.mesh, x, area);
+  return x;
+}
+
 // A membrane that passes through itself has no meaningful volume or area difference (a start may
 // be allowed to, see start.allow_self_intersection: the model has no self-avoidance).
 void check_embedded(const mesh::TriMesh& m, const std::vector<double>& x, const std::string& what) {
@@ -56,6 +72,8 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   std::vector<double> start;
   if (s.start.shape == StartShape::Sphere) {
     start = sphere_start(ref);
+  } else if (s.start.shape == StartShape::Cup) {
+    start = cup_start(ref, s.start.cup_height);
   } else if (s.start.shape == StartShape::File) {
     mesh::Surface f = mesh::read_mesh(s.start.file);
     if (f.mesh.faces() != ref.mesh.faces())
