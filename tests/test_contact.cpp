@@ -141,7 +141,11 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
   EXPECT_NEAR(e.total, energy, 1e-10 * energy);
   const auto& term = dynamic_cast<const energy::Contact&>(*model.terms()[0]);
   EXPECT_EQ(term.pairs_in_range(model.geometry()), pairs);
-  EXPECT_NEAR(term.step_bound(model.geometry()), 0.45 * nearest, 1e-15);
+  EXPECT_NEAR(term.step_bound(model.geometry()), 0.45 * nearest, 1e-15);  // from the evaluation at f.x
+  model.evaluate(f.s.x);  // elsewhere: the bound at f.x is then searched for again
+  geometry::Geometry at(m);
+  at.update(f.x, geometry::kCoordinates);
+  EXPECT_NEAR(term.step_bound(at), 0.45 * nearest, 1e-15);
   test::DenseSink sink(n);
   model.gauss_newton(f.x, sink);
   double scale = 0, worst = 0;

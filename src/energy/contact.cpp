@@ -128,7 +128,8 @@ void Contact::for_each_pair(const Geometry& g, F&& f) const {
             const double u[3] = {p[0] - n.q[0], p[1] - n.q[1], p[2] - n.q[2]};
             const double d = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
             if (d >= range_) continue;
-            const double unit[3] = {u[0] / d, u[1] / d, u[2] / d};
+            double unit[3] = {0, 0, 0};  // d = 0: touching, which the callers report or skip
+            if (d > 0) unit[0] = u[0] / d, unit[1] = u[1] / d, unit[2] = u[2] / d;
             f(v, t, d, n.beta, unit);
           }
         }
@@ -138,7 +139,9 @@ void Contact::for_each_pair(const Geometry& g, F&& f) const {
 double Contact::evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const {
   double energy = 0;
   bool touching = false;
+  nearest_ = range_;
   for_each_pair(g, [&](int v, int t, double d, const double* beta, const double* u) {
+    nearest_ = std::min(nearest_, d);
     if (d == 0) {
       touching = true;
       if (violation) *violation = Violation{"contact", v, 0, 0, range_};
@@ -154,6 +157,7 @@ double Contact::evaluate(const Geometry& g, Adjoint* adj, Violation* violation) 
       for (int i = 0; i < 3; ++i) adj->dx[3 * f[i] + k] -= du * beta[i] * u[k];
     }
   });
+  nearest_at_.assign(g.x().begin(), g.x().end());
   return touching ? INFINITY : energy;
 }
 
@@ -183,9 +187,13 @@ void Contact::vertex_energies(const Geometry& g, std::vector<double>& pv) const 
 }
 
 double Contact::step_bound(const Geometry& g) const {
-  double nearest = range_;
-  for_each_pair(g, [&nearest](int, int, double d, const double*, const double*) { nearest = std::min(nearest, d); });
-  return 0.45 * nearest;
+  // lbfgs asks at the point it has just evaluated: the search is not run twice there.
+  if (!std::equal(g.x().begin(), g.x().end(), nearest_at_.begin(), nearest_at_.end())) {
+    nearest_ = range_;
+    for_each_pair(g, [this](int, int, double d, const double*, const double*) { nearest_ = std::min(nearest_, d); });
+    nearest_at_.assign(g.x().begin(), g.x().end());
+  }
+  return 0.45 * nearest_;
 }
 
 int Contact::pairs_in_range(const Geometry& g) const {

@@ -40,6 +40,8 @@ class Contact final : public Term {
   void for_each_pair(const Geometry& g, F&& f) const;
   double kc_, range_;
   std::vector<int> ring_begin_, ring_;  // per vertex: the vertices within two edges
+  mutable double nearest_ = 0;          // the smallest pair distance (range_ if none) at nearest_at_
+  mutable std::vector<double> nearest_at_;
 };
 
 }  // namespace rbc::energy
