@@ -19,7 +19,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/rbcshapeConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/rbcshapeConfig.cmake ${CMAKE_BINARY_DIR}/rbcshapeConfigVersion.cmake
         DESTINATION ${RBC_CMAKE_DIR})
 
-install(FILES tools/figures/plot_shape.py tools/figures/shapes_lib.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rbcshape)
+install(FILES tools/figures/plot_shape.py tools/figures/plot_mode.py tools/figures/shapes_lib.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rbcshape)
 install(DIRECTORY configs meshes DESTINATION ${CMAKE_INSTALL_DATADIR}/rbcshape)
 if(TARGET rbcshape_mpi)  # where `sweep --mpi` looks: lib/rbcshape beside bin (app/mpi_link.h)
   install(TARGETS rbcshape_mpi LIBRARY DESTINATION lib/rbcshape)

@@ -45,7 +45,7 @@ target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
 add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp
-            app/run.cpp app/prepared_scene.cpp io/run_folder.cpp io/checkpoint_file.cpp app/classify.cpp)
+            app/run.cpp app/prepared_scene.cpp io/run_folder.cpp io/checkpoint_file.cpp app/classify.cpp app/stability_command.cpp)
 target_compile_definitions(rbc_app PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver nlohmann_json::nlohmann_json PRIVATE rbc_warnings)
 
@@ -88,7 +88,7 @@ add_library(rbcshape::rbcshape ALIAS rbcshape_library)
 
 # The plotting scripts, where share_file() looks for them (util/share_dir.h): beside the binary's
 # folder in the build tree as in an installed prefix.
-foreach(f plot_shape.py shapes_lib.py)
+foreach(f plot_shape.py plot_mode.py shapes_lib.py)
   configure_file(${CMAKE_SOURCE_DIR}/tools/figures/${f} ${CMAKE_BINARY_DIR}/share/rbcshape/${f} COPYONLY)
 endforeach()
 
@@ -113,9 +113,20 @@ endif()
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp
+add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp solver/hessian_product.cpp solver/lobpcg.cpp solver/stability.cpp solver/sparse_factor.cpp solver/saddle_escape.cpp
             solver/nlopt_lbfgs.cpp solver/split_hinges.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)
+# CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) for the supernodal factorisations; Eigen's own
+# simplicial LDLᵀ without it. SuiteSparse 5 ships no CMake package: found by header and library.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+  target_include_directories(rbc_solver PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(rbc_solver PRIVATE ${CHOLMOD_LIBRARY})
+  target_compile_definitions(rbc_solver PRIVATE RBC_HAVE_CHOLMOD)
+else()
+  message(STATUS "rbcshape: no CHOLMOD (libsuitesparse-dev): sparse factorisations use Eigen's simplicial LDLT")
+endif()
 
 if(NOT RBC_HAVE_MPI)
   message(STATUS "rbcshape: no MPI (libopenmpi-dev): `sweep --mpi` will say so")

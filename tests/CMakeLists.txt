@@ -23,6 +23,7 @@ add_executable(rbc_tests
   test_kink.cpp
   test_fluid.cpp
   test_contact.cpp
+  test_stability.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
@@ -84,6 +85,9 @@ rbc_cli_refuses(nonmanifold_mesh "nonmanifold.off.*non-manifold" "${RBC}|mesh;ch
 rbc_cli_refuses(nan_mesh "nan.off:4: non-finite vertex coordinate" "${RBC}|mesh;check|${D}/nan.off")
 rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|mesh;check|${D}/degenerate.off")
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
+
+# The stability certificate: in run's outputs, recomputed by `rbcshape stability`, a bad folder refused.
+rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 
 # Short cases of the extremes matrix (tools/studies/extremes), under their own label.
 rbc_cli_exits(extremes.short 0 "14 cases ended as required" "${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh|${RBC}|${C}/discocyte.toml")

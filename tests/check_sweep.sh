@@ -3,7 +3,7 @@
 # by Verlet so that each case takes a second or two): killed with SIGKILL while its second case
 # runs, then run again. The finished case must be skipped (its summary untouched), the case that
 # was running must resume from its checkpoint (the sweep's death sends it SIGTERM), and
-# results.csv must end with one complete row per case, every one converged.
+# results.csv must end with one complete row per case, every one converged and certified a minimum.
 set -eu
 exe="$1"; scene="$2"
 out=$(mktemp -d)
@@ -19,6 +19,7 @@ start_from = "D"
 "solver.method" = "verlet"
 "solver.gtol" = 3e-3
 "solver.checkpoint_every" = 500
+"solver.stability" = "on"    # off in sweeps unless asked: asked here, so results.csv has lambda_min
 [[case]]
 name = "D"
 [grid]
@@ -54,6 +55,7 @@ for r in rows:
     empty = [k for k, v in r.items() if k not in ("start_from", "note", "targets.dA0") and v in ("", "NA")]
     assert not empty, (r["case"], empty)
     assert r["class"] == "discocyte", (r["case"], r["class"])
+    assert r["is_minimum"] == "true" and float(r["lambda_min"]) > 0, (r["case"], r["lambda_min"], r["is_minimum"])
 assert all(r["start_from"] == "D" for r in rows[1:])
 # Continuation: ΔA follows the target from the same discocyte.
 da = [float(r["delta_a"]) for r in rows[1:]]

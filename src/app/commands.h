@@ -54,6 +54,10 @@ int sweep(const SweepArgs& a);
 /// Shape class of a mesh file (stomatocyte / discocyte / echinocyte and subclass, with criteria).
 int classify(const std::string& mesh_file, bool json);
 
+/// The stability certificate of a finished run folder (solver/stability.h): 0 minimum, 1 saddle,
+/// 3 undecided or not converged.
+int stability(const std::string& run_dir, int modes, bool plot);
+
 struct MeshArgs {
   std::string action;  // generate | remesh | check | convert
   std::string input, output;

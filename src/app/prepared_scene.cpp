@@ -1,5 +1,6 @@
 #include "app/prepared_scene.h"
 
+#include "solver/stability.h"
 #include "util/error.h"
 
 namespace rbc::app {
@@ -30,6 +31,13 @@ void adopt_result_mesh(PreparedScene& p, const solver::Result& r) {
   ref.mesh = mesh::TriMesh(ref.mesh.num_vertices(), r.faces, "the regularised mesh");
   ref.x = r.x;
   p.model = std::make_unique<energy::Model>(ref.mesh, ref.x, p.scene.model, /*continued=*/true);
+}
+
+void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r) {
+  if (r.faces.empty() || s.solver.stability != solver::StabilityMode::On || r.stop_reason == "interrupted") return;
+  solver::StabilityOptions so;
+  so.modes = s.solver.stability_modes;
+  r.stability = solver::certify(model, r, s.solver, so);
 }
 
 }  // namespace rbc::app

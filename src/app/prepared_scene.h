@@ -26,4 +26,8 @@ PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_overrid
 /// written afterwards describes the mesh the result lives on.
 void adopt_result_mesh(PreparedScene& p, const solver::Result& r);
 
+/// The stability certificate that solve() leaves to its caller after edge flips (solver.stability
+/// on, r.faces non-empty): computed with `model` on the flipped mesh, without escapes.
+void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r);
+
 }  // namespace rbc::app

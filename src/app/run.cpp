@@ -103,6 +103,8 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   }
   config::Scene scene = load(scene_args);
   if (!method.empty()) scene.solver.method = parse_method(method);
+  // A single run certifies its end state unless told not to (a sweep's cases are told, sweep.cpp).
+  if (scene.solver.stability == solver::StabilityMode::Auto) scene.solver.stability = solver::StabilityMode::On;
   ex.p = prepare_scene(std::move(scene), a.scene.mesh);
   const solver::Options& o = ex.p.scene.solver;
   solver::Hooks hooks;
@@ -125,6 +127,7 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   hooks.progress = std::ref(progress);
   ex.result = solver::solve(*ex.p.model, ex.p.meshes->start, o, hooks);
   adopt_result_mesh(ex.p, ex.result);
+  certify_after_flips(*ex.p.model, ex.p.scene, ex.result);
   return ex;
 }
 
@@ -147,6 +150,16 @@ void print_outcome(const solver::Result& r, const std::string& dir, const nlohma
                  g["cycles"].get<int>(), g["edge_flips"].get<int>(), g["min_angle_end_deg"].get<double>(),
                  g["min_angle_start_deg"].get<double>(),
                  g["full_gradient_inf_norm"].is_null() ? NAN : g["full_gradient_inf_norm"].get<double>());
+  }
+  if (r.stability.computed) {
+    const solver::Stability& st = r.stability;
+    std::fprintf(stderr, "stability: %s; lowest eigenvalues", st.verdict.c_str());
+    for (double l : st.lowest) std::fprintf(stderr, " %.4g", l);
+    std::fprintf(stderr, " ε/µm² (tolerance %.2g; %d rigid modes removed%s; %.2f s)\n", st.tolerance,
+                 st.rigid_modes_removed, st.held.empty() ? "" : ", A and V held", st.wall_time);
+    for (const solver::Escape& e : r.escapes)
+      std::fprintf(stderr, "escape from a saddle (λ = %.4g ε/µm²): E %.10g → %.10g ε, step %.3g µm, %ld evaluations\n",
+                   e.eigenvalue, e.energy_before, e.energy_after, e.step, e.evaluations);
   }
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }

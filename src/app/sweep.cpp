@@ -229,6 +229,9 @@ void SweepRunner::run(std::vector<io::CaseOutcome>& out, const std::vector<bool>
         fs::remove_all(cdir);  // leftovers of a run that never got to its first checkpoint
         if (!c.scene.empty()) args.push_back(c.scene);
         args.insert(args.end(), {"--out", cdir.string()});
+        // solver.stability = auto means off inside a sweep (the certificate costs about one more solve,
+        // docs/stability.md); a case, or the study's own set, that asks for it comes later and wins.
+        args.insert(args.end(), {"--set", "solver.stability=\"off\""});
         for (const std::string& kv : config::set_arguments(c.set)) args.insert(args.end(), {"--set", kv});
         if (!start.empty())
           args.insert(args.end(), {"--set", "start.shape=\"file\"", "--set", "start.file=" + toml_string(start)});

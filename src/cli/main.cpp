@@ -113,6 +113,21 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   c_class->add_flag("--json", classify_json, "machine-readable output");
 
+  std::string stab_dir;
+  int stab_modes = 4;
+  bool stab_no_plot = false;
+  auto* c_stab = app.add_subcommand(
+      "stability",
+      "is a run's end state a minimum? its lowest Hessian eigenvalues (rigid modes removed), the softest mode "
+      "(stability.json, mode.vtp, mode.png in the run folder); exit 0 minimum, 1 saddle, 3 undecided");
+  c_stab->add_option("run_dir", stab_dir, "a finished run folder (config.toml, final.ply, summary.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c_stab->add_option("--modes", stab_modes, "how many of the lowest eigenvalues")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  c_stab->add_flag("--no-plot", stab_no_plot, "do not draw mode.png");
+
   MeshArgs ma;
   auto* c_mesh = app.add_subcommand("mesh", "generate, remesh, check or convert a mesh");
   c_mesh->require_subcommand(1);
@@ -160,6 +175,7 @@ int main(int argc, char** argv) {
       return sweep(sa);
     }
     if (c_class->parsed()) return classify(classify_file, classify_json);
+    if (c_stab->parsed()) return stability(stab_dir, stab_modes, !stab_no_plot);
     for (auto* sub : {m_gen, m_rem, m_chk, m_cnv})
       if (sub->parsed()) ma.action = sub->get_name();
     return mesh(ma);

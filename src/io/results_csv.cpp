@@ -87,7 +87,7 @@ void write_results(const std::string& path, const config::Study& study, const st
   out << "case,start_from";
   for (const auto& k : study.inputs) out << ',' << k;
   out << ",status,stop_reason,exit_code,converged,iterations,evaluations,wall_time_s,gradient_inf_norm,"
-         "worst_limit_fraction,worst_limit_term,pinned_edges,self_intersections";
+         "worst_limit_fraction,worst_limit_term,pinned_edges,self_intersections,lambda_min,is_minimum";
   for (const char* m : kMeasures) out << ',' << m;
   out << ",energy_total";
   for (const std::string& t : terms) out << ",energy_" << t;
@@ -118,6 +118,10 @@ void write_results(const std::string& path, const config::Study& study, const st
         << ',' << number(at("residuals", "gradient_inf_norm")) << ',' << number(at("worst_limit", "fraction")) << ','
         << number(at("worst_limit", "term")) << ',' << number(at("pinned_edges")) << ','
         << number(at("self_intersections"));
+    // The stability certificate (solver.stability; off in sweeps unless asked): NA when not computed.
+    const nlohmann::json lowest = at("stability", "lowest_eigenvalues");
+    out << ',' << (lowest.is_array() && !lowest.empty() ? number(lowest[0]) : "NA") << ','
+        << number(at("stability", "is_minimum"));
     for (const char* m : kMeasures) out << ',' << number(at("measures", m));
     out << ',' << number(at("energy", "total"));
     for (const std::string& t : terms) out << ',' << number(at("energy", t));

@@ -144,6 +144,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                         {"scene", s.source},
                         {"name", s.name},
                         {"solver", solver::method_name(r.method)},
+                        {"constrained", r.constrained},
                         {"vertices", model.mesh().num_vertices()},
                         {"converged", r.converged},
                         {"stop_reason", r.stop_reason},
@@ -201,7 +202,44 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                                 : "converged when ‖∇U‖∞ ≤ gtol with the DIAD subgradient s ∈ [−1, 1] at corner "
                                   "hinges taken from the last smoothed stage; gradient_inf_norm is the raw "
                                   "exact-|θ| gradient"}};
+  if (r.stability.computed) out["stability"] = stability_json(r.stability);
+  if (!r.escapes.empty()) {
+    nlohmann::json esc = nlohmann::json::array();
+    for (const solver::Escape& e : r.escapes)
+      esc.push_back({{"eigenvalue", finite_or_null(e.eigenvalue)},
+                     {"energy_before", finite_or_null(e.energy_before)},
+                     {"energy_after", finite_or_null(e.energy_after)},
+                     {"step_um", e.step},
+                     {"evaluations", e.evaluations}});
+    out["escapes"] = esc;
+  }
   return out;
+}
+
+nlohmann::json stability_json(const solver::Stability& st) {
+  auto finite = [](const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(finite_or_null(x));
+    return a;
+  };
+  nlohmann::json j = {{"lowest_eigenvalues", finite(st.lowest)},
+                      {"residuals", finite(st.residuals)},
+                      {"units", "ε/µm² (eigenvalues of the Hessian in simulation units)"},
+                      {"rigid_modes_removed", st.rigid_modes_removed},
+                      {"held", st.held},
+                      {"corner_hinges_held", st.corner_hinges},
+                      {"normal_frame", st.normal_frame},
+                      {"equilibrium", st.equilibrium},
+                      {"is_minimum", st.is_minimum()},
+                      {"verdict", st.verdict},
+                      {"tolerance", finite_or_null(st.tolerance)},
+                      {"difference_step_um", st.step},
+                      {"method", st.method},
+                      {"converged", st.converged},
+                      {"iterations", st.iterations},
+                      {"gradient_evaluations", st.gradient_evaluations},
+                      {"wall_time_s", st.wall_time}};
+  return j;
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
@@ -237,6 +275,8 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
     for (int v : c.minus) patch[v] = -1;
     point.push_back({"load_patch", 1, std::move(patch)});
   }
+  // The softest mode of the stability certificate, for ParaView's "warp by vector".
+  if (r.stability.computed) point.push_back({"softest_mode", 3, r.stability.softest_mode});
   std::vector<double> areas(model.mesh().num_faces());
   for (int t = 0; t < model.mesh().num_faces(); ++t) areas[t] = g.area(t);
   mesh::write_vtp((d / "final.vtp").string(), model.mesh(), r.x, point, {{"area", 1, areas}});

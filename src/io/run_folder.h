@@ -21,6 +21,9 @@ std::string output_folder(const std::string& name, const std::string& configured
 /// Summary of a finished (or stopped) run; the keys are the stable contract documented in README.
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
 
+/// The stability certificate, as summary.json's "stability" object.
+nlohmann::json stability_json(const solver::Stability& st);
+
 /// Every measure of a shape, as summary.json's "measures" object (simulation units).
 nlohmann::json measures_json(const analysis::ShapeMeasures& m);
 

@@ -139,10 +139,13 @@ py::object run(Scene& scene, const py::object& method, const py::object& out) {
   energy::Model* model = p.model.get();
   {
     py::gil_scoped_release free_python;
+    // Like `rbcshape run`: the end state is certified unless the scene says otherwise.
+    if (p.scene.solver.stability == solver::StabilityMode::Auto) p.scene.solver.stability = solver::StabilityMode::On;
     r = solver::solve(*p.model, p.meshes->start, p.scene.solver, hooks);
     if (!r.faces.empty()) {
       flipped.emplace(p.model->mesh().num_vertices(), r.faces);
       model = &flipped_model.emplace(*flipped, r.x, p.scene.model, true);
+      app::certify_after_flips(*model, p.scene, r);
     }
     summary = dir.empty() ? io::summary_json(p.scene, *model, r) : io::write_run(dir, p.scene, *model, r, true);
   }

@@ -12,12 +12,15 @@
 namespace rbc::solver {
 
 enum class Method { Lbfgs, Nlopt, Ipopt, Verlet };
-/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
-/// 3·#V Gauss–Newton matrix.
-enum class PreconditionerKind { Vertex, Full };
+/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, its 3×3
+/// block form on the same 1-ring pattern, or the full 3·#V Gauss–Newton matrix.
+enum class PreconditionerKind { Vertex, Block, Full };
 /// Tangential mesh regularisation between minimisation cycles (regularisation.h): auto = on for a
 /// fluid membrane (no spring, no local-area term), off with a skeleton.
 enum class Regularise { Auto, On, Off };
+/// The stability certificate of the end state (stability.h): auto = on for `rbcshape run` and
+/// Python, off inside sweeps (the caller resolves it; solve() treats auto as off).
+enum class StabilityMode { Auto, On, Off };
 
 struct Options {
   Method method = Method::Lbfgs;
@@ -36,6 +39,9 @@ struct Options {
   bool line_search_restart = true;   // lbfgs: retry a failed line search once (set by the solver, not a config key)
   int target_stages = -1;            // lbfgs: V0, ΔA0, ΔA0′ stepped from the start's values (−1 auto, 0 never)
   Regularise regularise = Regularise::Auto;
+  StabilityMode stability = StabilityMode::Auto;
+  int stability_modes = 2;     // k lowest eigenvalues
+  bool escape_saddles = true;  // step off a certified saddle along its softest mode and minimise again
   double min_angle_floor = 0;  // lbfgs: stop ("mesh_quality") below this angle, degrees (set by the solver only)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 
@@ -46,9 +52,11 @@ struct Options {
 inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {
     {"lbfgs", Method::Lbfgs}, {"nlopt", Method::Nlopt}, {"ipopt", Method::Ipopt}, {"verlet", Method::Verlet}};
 inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
-    {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
+    {"vertex", PreconditionerKind::Vertex}, {"block", PreconditionerKind::Block}, {"full", PreconditionerKind::Full}};
 inline constexpr std::pair<std::string_view, Regularise> kRegulariseNames[] = {
     {"auto", Regularise::Auto}, {"on", Regularise::On}, {"off", Regularise::Off}};
+inline constexpr std::pair<std::string_view, StabilityMode> kStabilityNames[] = {
+    {"auto", StabilityMode::Auto}, {"on", StabilityMode::On}, {"off", StabilityMode::Off}};
 
 inline std::string_view method_name(Method m) {
   for (const auto& [name, value] : kMethodNames)
@@ -86,7 +94,8 @@ void describe_options(Visitor& v) {
   v.real("solver.sigma", "shift σ of the Gauss–Newton preconditioner (P = GN + σI)", Dim::Stiffness, &Options::sigma, 0,
          big, true);
   v.choice("solver.preconditioner",
-           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap) or full",
+           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap), block (its 3×3 "
+           "blocks on the 1-ring) or full",
            &Options::preconditioner, kPreconditionerNames);
   v.boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
             &Options::constrain_delta_a);
@@ -110,6 +119,17 @@ void describe_options(Visitor& v) {
            "fluid membranes: between lbfgs cycles, move vertices along the surface (vertex averaging) whenever "
            "the smallest triangle angle falls below 20 degrees (auto: on when neither spring nor local_area is on)",
            &Options::regularise, kRegulariseNames);
+  v.choice(
+      "solver.stability",
+      "the stability certificate: the lowest Hessian eigenvalues at the end state (rigid modes removed), its "
+      "verdict minimum | saddle | undecided in summary.json (auto: on for `rbcshape run` and Python, off in sweeps)",
+      &Options::stability, kStabilityNames);
+  v.integer("solver.stability_modes", "how many of the lowest Hessian eigenvalues the certificate computes",
+            &Options::stability_modes, 1, 50);
+  v.boolean("solver.escape_saddles",
+            "when the certificate finds a saddle: step along its softest mode (both ways, the step by a line search "
+            "on the energy), minimise again, keep the lower state; repeat until a minimum (at most 5 times)",
+            &Options::escape_saddles);
   v.real("dynamics.dt", "verlet time step", Dim::Time, &Options::dt, 0, big, true);
   v.real("dynamics.mass", "verlet particle mass", Dim::Mass, &Options::mass, 0, big, true);
   v.real("dynamics.damping", "verlet drag coefficient μ (docs/model.md §7)", Dim::Damping, &Options::damping, 0, big);

@@ -9,6 +9,7 @@
 
 #include "solver/options.h"
 #include "solver/problem.h"
+#include "solver/sparse_factor.h"
 
 namespace rbc::solver {
 
@@ -16,7 +17,9 @@ namespace rbc::solver {
 /// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
 ///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
 /// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3 on the 1-ring (2-ring hinge couplings
-///         moved to the diagonal), factorised at #V × #V.
+///         moved to the diagonal), factorised at #V × #V;
+/// block:  the 3×3 blocks on the same 1-ring pattern (2-ring blocks moved to the diagonal blocks),
+///         factorised at 3·#V.
 
 class Preconditioner {
  public:
@@ -32,7 +35,8 @@ class Preconditioner {
   double sigma_;
   PreconditionerKind kind_;
   Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;  // vertex
+  SparseFactor factor_;                                                                             // block, full
   bool analysed_ = false;
   mutable std::vector<double> work_;  // scratch of apply(): no allocation per iteration
   Eigen::MatrixXd U_, Z_;             // global gradients u_k and B⁻¹u_k (columns)

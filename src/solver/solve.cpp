@@ -6,12 +6,14 @@
 #include "solver/lbfgs.h"
 #include "solver/nlopt_lbfgs.h"
 #include "solver/regularisation.h"
+#include "solver/saddle_escape.h"
 #include "solver/target_staging.h"
 #include "solver/verlet.h"
 
 namespace rbc::solver {
+namespace {
 
-Result solve(energy::Model& continued, const std::vector<double>& x0, const Options& o, const Hooks& hooks) {
+Result solve_once(energy::Model& continued, const std::vector<double>& x0, const Options& o, const Hooks& hooks) {
   // A fluid membrane has no barriers to stage around and no skeleton to hold its mesh: lbfgs
   // cycles with regularisation between them are the whole run (and Ipopt's warm start).
   if ((o.method == Method::Lbfgs || o.method == Method::Ipopt) && regularise(continued, o))
@@ -104,6 +106,24 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   r.final_state.method = name;
   r.final_state.evaluations = r.evaluations;
   if (hooks.checkpoint) hooks.checkpoint(r.final_state);
+  return r;
+}
+
+}  // namespace
+
+Result solve(energy::Model& continued, const std::vector<double>& x0, const Options& o, const Hooks& hooks) {
+  Result r = solve_once(continued, x0, o, hooks);
+  // The certificate needs the model's mesh: after edge flips (a regularised fluid run) the caller
+  // certifies on the adopted mesh (app/prepared_scene.h).
+  if (o.stability != StabilityMode::On || r.stop_reason == "interrupted" || !r.faces.empty()) return r;
+  Hooks again;  // an escape's minimisation starts afresh: no resume, its progress shown
+  again.progress = hooks.progress;
+  certify_and_escape(continued, r, o, [&](const std::vector<double>& start) {
+    Options fresh = o;
+    fresh.target_stages = 0;  // a step off an equilibrium is next to the targets
+    return solve_once(continued, start, fresh, again);
+  });
+  if (hooks.checkpoint && !r.escapes.empty()) hooks.checkpoint(r.final_state);
   return r;
 }
 

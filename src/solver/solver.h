@@ -57,6 +57,36 @@ struct Regularisation {
   std::vector<std::pair<double, double>> relaxations;  // smallest angle before and after each
 };
 
+/// Whether the end state is a minimum (solver/stability.h).
+struct Stability {
+  bool computed = false;
+  std::vector<double> lowest;        // the k lowest eigenvalues, ascending (ε/µm²)
+  std::vector<double> residuals;     // ‖Hv − λv‖ of each (ε/µm²)
+  std::vector<double> softest_mode;  // the eigenvector of the lowest, 3·#V, largest vertex displacement 1
+  int rigid_modes_removed = 0;       // 6 (fewer for a degenerate point set)
+  std::vector<std::string> held;     // measures held (constrained equilibrium): their gradients projected out too
+  int corner_hinges = 0;             // exact-|θ| DIAD hinges at the corner, held flat
+  bool normal_frame = false;         // fluid membrane: taken along the vertex normals
+  bool equilibrium = true;           // the run converged (else the verdict is undecided: not an equilibrium)
+  std::string verdict;               // minimum | saddle | undecided
+  std::string method;
+  double tolerance = 0;  // ε/µm²
+  double step = 0;       // the difference step h (µm)
+  bool converged = false, finite = true;
+  int iterations = 0;
+  long gradient_evaluations = 0;
+  double wall_time = 0;
+  bool is_minimum() const { return verdict == "minimum"; }
+};
+
+/// One escape from a saddle (solver.escape_saddles): a step along the softest mode, then a new minimisation.
+struct Escape {
+  double eigenvalue = 0;                       // λ_min at the saddle (ε/µm²)
+  double energy_before = 0, energy_after = 0;  // ε
+  double step = 0;                             // the displacement of the vertex that moved most (µm, signed)
+  long evaluations = 0;                        // of the re-minimisation
+};
+
 struct Result {
   std::vector<double> x, x_previous;  // final iterate and the one before (for §8's relative changes)
   bool converged = false;
@@ -78,6 +108,8 @@ struct Result {
   double constraint_violation = 0;
   Regularisation regularisation;
   std::vector<mesh::Face> faces;  // the connectivity x lives on, when the regulariser changed it (else empty)
+  Stability stability;            // solver.stability (not computed when off)
+  std::vector<Escape> escapes;    // solver.escape_saddles
 };
 
 /// Called with each recorded history row (progress display).

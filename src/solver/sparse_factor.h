@@ -1,0 +1,27 @@
+#pragma once
+// A Cholesky factorisation of a sparse symmetric positive definite matrix given by its lower
+// triangle, whose pattern is analysed once and refactorised with new values: CHOLMOD's
+// supernodal LLᵀ (SuiteSparse) when the build found it, Eigen's simplicial LDLᵀ otherwise.
+// Measured at 2562 vertices on the full Gauss–Newton matrix (docs/stability.md): the supernodal
+// factor is several times faster, and the gap grows with the mesh.
+#include <Eigen/Sparse>
+#include <memory>
+
+namespace rbc::solver {
+
+class SparseFactor {
+ public:
+  SparseFactor();
+  ~SparseFactor();
+  /// Factorises K (lower triangle; the pattern of the first call is analysed and kept).
+  bool factorize(const Eigen::SparseMatrix<double>& K);
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// "cholmod supernodal" or "eigen simplicial LDLT".
+  static const char* backend();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rbc::solver

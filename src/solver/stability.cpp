@@ -1,0 +1,171 @@
+#include "solver/stability.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "geometry/geometry.h"
+#include "mesh/tangential_relaxation.h"
+#include "solver/hessian_product.h"
+#include "solver/kink_continuation.h"
+#include "solver/lobpcg.h"
+#include "solver/preconditioner.h"
+
+namespace rbc::solver {
+namespace {
+
+// Columns of a block as flat vectors for HessianProduct.
+void apply_columns(HessianProduct& H, const Eigen::MatrixXd& V, Eigen::MatrixXd& out) {
+  out.resize(V.rows(), V.cols());
+  for (Eigen::Index j = 0; j < V.cols(); ++j)
+    H.apply(std::span<const double>(V.col(j).data(), V.rows()), std::span<double>(out.col(j).data(), V.rows()));
+}
+
+double rayleigh(HessianProduct& H, const Eigen::VectorXd& v) {
+  Eigen::VectorXd hv(v.size());
+  H.apply(std::span<const double>(v.data(), v.size()), std::span<double>(hv.data(), hv.size()));
+  return v.dot(hv) / v.squaredNorm();
+}
+
+}  // namespace
+
+Eigen::MatrixXd rigid_modes(const std::vector<double>& x) {
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size() / 3);
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> X(x.data(), n, 3);
+  const Eigen::RowVector3d c = X.colwise().mean();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(3 * n, 6);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const Eigen::Vector3d r = (X.row(v) - c).transpose();
+    for (int a = 0; a < 3; ++a) {
+      M(3 * v + a, a) = 1;
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(a).cross(r);  // rotation about axis a
+      M.block<3, 1>(3 * v, 3 + a) = e;
+    }
+  }
+  return orthonormal_columns(M);
+}
+
+Stability certify(energy::Model& model, const Result& r, const Options& o, const StabilityOptions& so) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<double>& x = r.x;
+  Stability s;
+  s.method = std::string("LOBPCG (k = ") + std::to_string(so.modes) + " + " + std::to_string(so.guards) +
+             ") on central differences of the analytic gradient, preconditioned by the full Gauss–Newton " +
+             SparseFactor::backend();
+  Problem problem(model, x);
+  // A fluid membrane (the regulariser ran) has no tangential stiffness and was not made
+  // stationary along the surface: its certificate is taken in the normal frame, where the
+  // minimiser's stop rule holds (solver/regularisation.h).
+  if (r.regularisation.used) problem.set_normal_frame(mesh::vertex_normals(model.mesh(), x));
+  s.normal_frame = r.regularisation.used;
+  std::vector<energy::Property> held;
+  unsigned mask = ~0u;
+  if (r.constrained) {
+    held = {energy::Property::TotalArea, energy::Property::Volume};
+    if (o.constrain_delta_a) held.push_back(energy::Property::Ddad);
+    const auto& terms = model.terms();
+    for (std::size_t i = 0; i < terms.size(); ++i)
+      for (energy::Property p : held)
+        if (terms[i]->property() == p) mask &= ~(1u << i);
+    for (energy::Property p : held) s.held.emplace_back(energy::property_key(p));
+  }
+  HessianProduct H(problem, x, mask, held);
+  // The space searched: orthogonal to the rigid modes, the held measures' gradients, and under an
+  // exact-|θ| DIAD term the gradients of the corner hinges' angles (see the header).
+  const Eigen::Index n = static_cast<Eigen::Index>(x.size());
+  std::vector<Eigen::VectorXd> held_directions;
+  for (const auto& g : H.held_gradients()) held_directions.push_back(Eigen::Map<const Eigen::VectorXd>(g.data(), n));
+  if (exact_diad(model)) {
+    const geometry::Geometry& g = problem.geometry_at(x, geometry::kAngles);
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < model.mesh().num_edges(); ++j) {
+      const double t = std::abs(g.angle(j));
+      if (t >= geometry::kCornerAngle) {
+        smallest = std::min(smallest, t / g.length(j));
+        continue;
+      }
+      ++s.corner_hinges;
+      double grad[12];
+      g.angle_gradient(j, grad);
+      const mesh::Edge& e = model.mesh().edges()[j];
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+      const int vertices[4] = {e.v1, e.v2, e.w3, e.w4};
+      for (int k = 0; k < 4; ++k) d.segment<3>(3 * vertices[k]) += Eigen::Map<const Eigen::Vector3d>(grad + 3 * k);
+      held_directions.push_back(d);
+    }
+    // A difference step that moves no other hinge's θ across zero: |Δθ| ≲ 4h/l ≤ |θ|/10.
+    H.set_step(std::min(H.step(), smallest / 40));
+  }
+  Eigen::MatrixXd C = rigid_modes(x);
+  s.rigid_modes_removed = static_cast<int>(C.cols());
+  if (s.normal_frame) {
+    for (Eigen::Index c = 0; c < C.cols(); ++c) problem.project(std::span<double>(C.col(c).data(), n));
+  }
+  C.conservativeResize(n, C.cols() + static_cast<Eigen::Index>(held_directions.size()));
+  for (std::size_t k = 0; k < held_directions.size(); ++k) C.col(s.rigid_modes_removed + k) = held_directions[k];
+  C = orthonormal_columns(C);
+
+  Preconditioner pre(problem, o.sigma, PreconditionerKind::Full);
+  const bool have_pre = pre.rebuild(x);
+  std::vector<double> in(n), out(n);
+  auto T = [&](const Eigen::MatrixXd& R, Eigen::MatrixXd& W) {
+    W = R;
+    for (Eigen::Index j = 0; have_pre && j < R.cols(); ++j) {
+      Eigen::Map<Eigen::VectorXd>(in.data(), n) = R.col(j);
+      pre.apply(in, out);
+      problem.project(out);
+      W.col(j) = Eigen::Map<const Eigen::VectorXd>(out.data(), n);
+    }
+  };
+  auto A = [&](const Eigen::MatrixXd& V, Eigen::MatrixXd& AV) {
+    // P H P with P the projector off C (V is already orthogonal to C; H V need not be).
+    apply_columns(H, V, AV);
+    AV -= C * (C.transpose() * AV);
+  };
+
+  std::mt19937_64 rng(12345);  // a fixed start: the same state gives the same certificate
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd X0(n, so.modes + so.guards);
+  for (Eigen::Index j = 0; j < X0.size(); ++j) X0.data()[j] = normal(rng);
+  for (Eigen::Index j = 0; j < X0.cols(); ++j) problem.project(std::span<double>(X0.col(j).data(), n));
+  const double scale = std::abs(rayleigh(H, X0.col(0)));
+
+  LobpcgOptions lo;
+  lo.max_iterations = so.max_iterations;
+  lo.tolerance = so.residual_tolerance;
+  lo.floor = 1e-8 * scale;
+  lo.wanted = so.modes;
+  const LobpcgResult e = lobpcg(A, T, C, X0, lo);
+  s.iterations = e.iterations;
+  s.converged = e.converged;
+  s.lowest.assign(e.values.data(), e.values.data() + e.values.size());
+  s.residuals.assign(e.residuals.data(), e.residuals.data() + e.residuals.size());
+  s.finite = e.values.allFinite() && e.vectors.allFinite();
+
+  // The eigenvalue's uncertainty: its Rayleigh quotient with twice the difference step.
+  const Eigen::VectorXd soft = e.vectors.col(0);
+  HessianProduct coarse(problem, x, mask, held);
+  coarse.set_step(2 * H.step());
+  const double drift = std::abs(rayleigh(coarse, soft) - e.values[0]);
+  s.tolerance = std::max(10 * drift, 1e-8 * scale);
+  s.step = H.step();
+  const double lmin = e.values[0];
+  s.equilibrium = r.converged;
+  s.verdict = !e.converged || !s.finite || !r.converged ? "undecided"
+              : lmin > s.tolerance                      ? "minimum"
+              : lmin < -s.tolerance                     ? "saddle"
+                                                        : "undecided";
+
+  s.softest_mode.assign(soft.data(), soft.data() + n);
+  double largest = 0;
+  for (Eigen::Index v = 0; v < n / 3; ++v) largest = std::max(largest, soft.segment<3>(3 * v).norm());
+  if (largest > 0)
+    for (double& c : s.softest_mode) c /= largest;
+  s.gradient_evaluations = H.gradient_evaluations() + coarse.gradient_evaluations();
+  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.computed = true;
+  return s;
+}
+
+}  // namespace rbc::solver
