@@ -12,9 +12,9 @@
 namespace rbc::solver {
 
 enum class Method { Lbfgs, Nlopt, Ipopt, Verlet };
-/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, its 3×3
-/// block form on the same 1-ring pattern, or the full 3·#V Gauss–Newton matrix.
-enum class PreconditionerKind { Vertex, Block, Full };
+/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
+/// 3·#V Gauss–Newton matrix.
+enum class PreconditionerKind { Vertex, Full };
 /// Tangential mesh regularisation between minimisation cycles (regularisation.h): auto = on for a
 /// fluid membrane (no spring, no local-area term), off with a skeleton.
 enum class Regularise { Auto, On, Off };
@@ -52,7 +52,7 @@ struct Options {
 inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {
     {"lbfgs", Method::Lbfgs}, {"nlopt", Method::Nlopt}, {"ipopt", Method::Ipopt}, {"verlet", Method::Verlet}};
 inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
-    {"vertex", PreconditionerKind::Vertex}, {"block", PreconditionerKind::Block}, {"full", PreconditionerKind::Full}};
+    {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
 inline constexpr std::pair<std::string_view, Regularise> kRegulariseNames[] = {
     {"auto", Regularise::Auto}, {"on", Regularise::On}, {"off", Regularise::Off}};
 inline constexpr std::pair<std::string_view, StabilityMode> kStabilityNames[] = {
@@ -94,8 +94,7 @@ void describe_options(Visitor& v) {
   v.real("solver.sigma", "shift σ of the Gauss–Newton preconditioner (P = GN + σI)", Dim::Stiffness, &Options::sigma, 0,
          big, true);
   v.choice("solver.preconditioner",
-           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap), block (its 3×3 "
-           "blocks on the 1-ring) or full",
+           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap) or full",
            &Options::preconditioner, kPreconditionerNames);
   v.boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
             &Options::constrain_delta_a);

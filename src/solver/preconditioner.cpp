@@ -37,62 +37,6 @@ class VertexSink final : public energy::BlockSink {
   Eigen::SparseMatrix<double>& K_;
 };
 
-// Block mode: the 3×3 blocks themselves on the same 1-ring pattern (scalar rows 3a+i), keeping
-// what the vertex mode averages away: the anisotropy between a vertex's normal and tangential
-// moves (bending against stretching). A dropped 2-ring block m is replaced by (m mᵀ)^½ on a's
-// diagonal and (mᵀ m)^½ on b's: [(m mᵀ)^½ −m; −mᵀ (mᵀ m)^½] is positive semi-definite (the
-// polar decomposition), so the result still dominates the Gauss–Newton matrix.
-class BlockSink final : public energy::BlockSink {
- public:
-  explicit BlockSink(Eigen::SparseMatrix<double>& K) : K_(K) {}
-  void add(int a, int b, const double* m) override {
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> M(m);
-    if (a == b || find(3 * a, 3 * b)) {
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          if (double* e = find(3 * a + i, 3 * b + j)) *e += M(i, j);
-      return;
-    }
-    add_diagonal(a, root(M * M.transpose()));
-    add_diagonal(b, root(M.transpose() * M));
-  }
-
- private:
-  static Eigen::Matrix3d root(const Eigen::Matrix3d& S) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);
-    return es.eigenvectors() * es.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
-  }
-  void add_diagonal(int a, const Eigen::Matrix3d& D) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j <= i; ++j) *find(3 * a + i, 3 * a + j) += D(i, j);
-  }
-  // Column c holds rows ≥ c, sorted; null for an upper-triangle or absent entry.
-  double* find(int r, int c) {
-    if (r < c) return nullptr;
-    const int* rows = K_.innerIndexPtr();
-    const int begin = K_.outerIndexPtr()[c], end = K_.outerIndexPtr()[c + 1];
-    const int* k = std::lower_bound(rows + begin, rows + end, r);
-    return k != rows + end && *k == r ? &K_.valuePtr()[k - rows] : nullptr;
-  }
-  Eigen::SparseMatrix<double>& K_;
-};
-
-// The lower triangle of the 3×3 blocks of every vertex and edge pair.
-Eigen::SparseMatrix<double> block_pattern(const mesh::TriMesh& mesh) {
-  std::vector<Eigen::Triplet<double>> t;
-  auto pair = [&t](int a, int b) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        if (3 * a + i >= 3 * b + j) t.emplace_back(3 * a + i, 3 * b + j, 0.0);
-  };
-  for (int v = 0; v < mesh.num_vertices(); ++v) pair(v, v);
-  for (const mesh::Edge& e : mesh.edges()) pair(std::max(e.v1, e.v2), std::min(e.v1, e.v2));
-  Eigen::SparseMatrix<double> K(3 * mesh.num_vertices(), 3 * mesh.num_vertices());
-  K.setFromTriplets(t.begin(), t.end());
-  K.makeCompressed();
-  return K;
-}
-
 Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
   std::vector<Eigen::Triplet<double>> t;
   auto pair = [&t](int a, int b) { t.emplace_back(std::max(a, b), std::min(a, b), 0.0); };
@@ -109,7 +53,6 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKind kind)
     : problem_(problem), sigma_(sigma), kind_(kind) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
-  if (kind_ == PreconditionerKind::Block) K_ = block_pattern(problem.mesh());
   work_.resize(problem.dimension());
 }
 
@@ -119,11 +62,6 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
   if (kind_ == PreconditionerKind::Vertex) {
     std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
     VertexSink sink(K_);
-    gn = problem_.gauss_newton(x, sink);
-    K_.diagonal().array() += sigma_;
-  } else if (kind_ == PreconditionerKind::Block) {
-    std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
-    BlockSink sink(K_);
     gn = problem_.gauss_newton(x, sink);
     K_.diagonal().array() += sigma_;
   } else {
@@ -150,7 +88,8 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
   }
   if (ready_ && k > 0) {
     Z_.resize(n, k);
-    for (int col = 0; col < k; ++col) {
+    if (kind_ != PreconditionerKind::Vertex) Z_ = factor_.solve(U_);
+    for (int col = 0; kind_ == PreconditionerKind::Vertex && col < k; ++col) {
       std::vector<double> u(U_.col(col).data(), U_.col(col).data() + n), z;
       solve_base(u, z);
       Z_.col(col) = Eigen::Map<const Eigen::VectorXd>(z.data(), n);
@@ -190,7 +129,8 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
     for (int i = 0; i < m; ++i)
       for (int k = 0; k < 3; ++k) out[3 * i + k] = y[3 * perm[i] + k];
   } else {
-    Eigen::Map<Eigen::VectorXd>(out.data(), n) = factor_.solve(Eigen::Map<const Eigen::VectorXd>(v.data(), n));
+    Eigen::Map<Eigen::VectorXd>(out.data(), n) =
+        factor_.solve(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n)));
   }
 }
 
@@ -208,6 +148,21 @@ void Preconditioner::apply(const std::vector<double>& v, std::vector<double>& ou
     const Eigen::VectorXd c = small_lu_.solve(w_.asDiagonal() * (U_.transpose() * o));
     o -= Z_ * c;
   }
+}
+
+void Preconditioner::apply(const Eigen::MatrixXd& V, Eigen::MatrixXd& out) const {
+  if (!ready_ || kind_ == PreconditionerKind::Vertex) {
+    out.resize(V.rows(), V.cols());
+    std::vector<double> v(V.rows()), o;
+    for (Eigen::Index j = 0; j < V.cols(); ++j) {
+      Eigen::Map<Eigen::VectorXd>(v.data(), V.rows()) = V.col(j);
+      apply(v, o);
+      out.col(j) = Eigen::Map<const Eigen::VectorXd>(o.data(), V.rows());
+    }
+    return;
+  }
+  out = factor_.solve(V);
+  if (U_.cols() > 0) out -= Z_ * small_lu_.solve(w_.asDiagonal() * (U_.transpose() * out));
 }
 
 }  // namespace rbc::solver

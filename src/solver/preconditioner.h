@@ -17,9 +17,7 @@ namespace rbc::solver {
 /// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
 ///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
 /// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3 on the 1-ring (2-ring hinge couplings
-///         moved to the diagonal), factorised at #V × #V;
-/// block:  the 3×3 blocks on the same 1-ring pattern (2-ring blocks moved to the diagonal blocks),
-///         factorised at 3·#V.
+///         moved to the diagonal), factorised at #V × #V.
 
 class Preconditioner {
  public:
@@ -28,6 +26,8 @@ class Preconditioner {
   bool rebuild(const std::vector<double>& x);
   /// out = P⁻¹ v.
   void apply(const std::vector<double>& v, std::vector<double>& out) const;
+  /// OUT = P⁻¹ V for every column at once (the full kind solves them in one pass).
+  void apply(const Eigen::MatrixXd& V, Eigen::MatrixXd& out) const;
 
  private:
   void solve_base(const std::vector<double>& v, std::vector<double>& out) const;  // B⁻¹ v

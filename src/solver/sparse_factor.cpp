@@ -29,6 +29,10 @@ Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
   return impl_->llt.solve(b);
 }
 
+Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
+  return impl_->llt.solve(b);
+}
+
 const char* SparseFactor::backend() {
 #ifdef RBC_HAVE_CHOLMOD
   return "cholmod supernodal LLT";

@@ -16,6 +16,8 @@ class SparseFactor {
   /// Factorises K (lower triangle; the pattern of the first call is analysed and kept).
   bool factorize(const Eigen::SparseMatrix<double>& K);
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// All columns in one pass over the factor (the supernodal solve then works in BLAS-3).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
   /// "cholmod supernodal" or "eigen simplicial LDLT".
   static const char* backend();
 

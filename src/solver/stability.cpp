@@ -108,15 +108,13 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
 
   Preconditioner pre(problem, o.sigma, PreconditionerKind::Full);
   const bool have_pre = pre.rebuild(x);
-  std::vector<double> in(n), out(n);
   auto T = [&](const Eigen::MatrixXd& R, Eigen::MatrixXd& W) {
-    W = R;
-    for (Eigen::Index j = 0; have_pre && j < R.cols(); ++j) {
-      Eigen::Map<Eigen::VectorXd>(in.data(), n) = R.col(j);
-      pre.apply(in, out);
-      problem.project(out);
-      W.col(j) = Eigen::Map<const Eigen::VectorXd>(out.data(), n);
+    if (!have_pre) {
+      W = R;
+      return;
     }
+    pre.apply(R, W);
+    for (Eigen::Index j = 0; j < W.cols(); ++j) problem.project(std::span<double>(W.col(j).data(), n));
   };
   auto A = [&](const Eigen::MatrixXd& V, Eigen::MatrixXd& AV) {
     // P H P with P the projector off C (V is already orthogonal to C; H V need not be).
