@@ -134,7 +134,9 @@ TEST(Stability, SqueezedSphereIsASaddleAndTheEscapeBucklesIt) {
   EXPECT_LT(e.energy_after, 0.9 * e.energy_before);  // measured 6761 → 4960 ε
   EXPECT_DOUBLE_EQ(escaped.r.energy, e.energy_after);
   EXPECT_GT(asphericity(escaped), 0.01);  // measured 0.077
-  EXPECT_EQ(escaped.r.evaluations, held.r.evaluations + e.evaluations);
+  // Every evaluation counted: the first solve, the line search along ±m (a few), the second solve.
+  EXPECT_GT(escaped.r.evaluations, held.r.evaluations + e.evaluations);
+  EXPECT_LT(escaped.r.evaluations, held.r.evaluations + e.evaluations + 30);
 }
 
 // Ipopt holds A and V: its certificate is the Lagrangian's Hessian on their tangent space, which

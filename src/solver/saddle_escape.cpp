@@ -1,7 +1,6 @@
 #include "solver/saddle_escape.h"
 
 #include <cmath>
-#include <limits>
 
 #include "solver/problem.h"
 #include "solver/stability.h"
@@ -12,9 +11,10 @@ namespace {
 
 // The displacement t·m (m scaled to a largest vertex move of 1) that lowers U most along ±m: t
 // from 2 % of the mean edge up, doubling while U keeps falling, on each side. Returns 0 when
-// neither side lowers U (the saddle is then too shallow to leave at this resolution).
+// neither side lowers U (the saddle is then too shallow to leave at this resolution). Counts its
+// energy evaluations into `evaluations`.
 double escape_step(energy::Model& model, const std::vector<double>& x, const std::vector<double>& m, double e0,
-                   double edge) {
+                   double edge, long& evaluations) {
   double best_t = 0, best_e = e0;
   std::vector<double> y(x.size());
   for (double sign : {1.0, -1.0}) {
@@ -22,6 +22,7 @@ double escape_step(energy::Model& model, const std::vector<double>& x, const std
     for (double t = 0.02 * edge; t <= 4 * edge; t *= 2) {
       for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] + sign * t * m[i];
       const double e = model.evaluate(y).total;
+      ++evaluations;
       if (!std::isfinite(e) || e >= previous) break;
       previous = e;
       if (e < best_e) best_e = e, best_t = sign * t;
@@ -47,7 +48,8 @@ void certify_and_escape(energy::Model& model, Result& r, const Options& o, const
     esc.eigenvalue = r.stability.lowest.front();
     esc.energy_before = model.evaluate(r.x).total;
     Problem probe(model, r.x);
-    esc.step = escape_step(model, r.x, r.stability.softest_mode, esc.energy_before, probe.mean_length(r.x));
+    esc.step =
+        escape_step(model, r.x, r.stability.softest_mode, esc.energy_before, probe.mean_length(r.x), evaluations);
     esc.energy_after = esc.energy_before;
     if (esc.step == 0) {
       r.escapes.push_back(esc);

@@ -150,10 +150,12 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   s.step = H.step();
   const double lmin = e.values[0];
   s.equilibrium = r.converged;
-  s.verdict = !e.converged || !s.finite || !r.converged ? "undecided"
-              : lmin > s.tolerance                      ? "minimum"
-              : lmin < -s.tolerance                     ? "saddle"
-                                                        : "undecided";
+  // A Ritz value bounds the lowest eigenvalue from above, so λ₁ < −tolerance proves a saddle even
+  // before LOBPCG has converged; a minimum needs the converged λ₁.
+  s.verdict = !s.finite || !r.converged           ? "undecided"
+              : lmin < -s.tolerance               ? "saddle"
+              : e.converged && lmin > s.tolerance ? "minimum"
+                                                  : "undecided";
 
   s.softest_mode.assign(soft.data(), soft.data() + n);
   double largest = 0;

@@ -8,8 +8,9 @@
 // matrix-free Lanczos, which at 2562 vertices had not converged the lowest eigenvalue after 6064
 // gradient evaluations (20 s) where LOBPCG needs ~80 (docs/stability.md).
 //
-// The verdict: minimum when λ_min > tolerance, saddle when λ_min < −tolerance, else undecided
-// (also when LOBPCG did not converge, and for a run that did not converge: not an equilibrium). The tolerance is the
+// The verdict: minimum when the converged λ_min > tolerance; saddle when λ_min < −tolerance, which
+// holds before convergence too (a Ritz value is an upper bound of the lowest eigenvalue); else
+// undecided, and always for a run that did not converge (not an equilibrium). The tolerance is the
 // eigenvalue's own uncertainty: the change of the softest mode's Rayleigh quotient when the difference step is doubled
 // (the O(h²) error), times 10, and at least 1e-8 of the spectrum's scale (the Rayleigh quotient of a random vector,
 // about its mean eigenvalue).
