@@ -8,7 +8,6 @@
 
 #include "app/commands.h"
 #include "app/prepared_scene.h"
-#include "io/results_csv.h"
 #include "io/run_folder.h"
 #include "mesh/mesh_io.h"
 #include "solver/stability.h"

@@ -53,16 +53,6 @@ std::string value_of(const config::StudyCase& c, const std::string& key) {
 
 }  // namespace
 
-nlohmann::json read_summary(const std::string& run_dir) {
-  std::ifstream in(fs::path(run_dir) / "summary.json");
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
-  }
-}
-
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,
                    const std::vector<CaseOutcome>& outcomes) {
   std::ostringstream out;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "config/study.h"
+#include "io/run_folder.h"
 
 namespace rbc::io {
 
@@ -15,9 +16,6 @@ struct CaseOutcome {
   int exit_code = -1;             // of its last process (−1: not run by this sweep)
   std::string note;               // why it failed or was skipped
 };
-
-/// A run folder's summary.json, or null if it is missing or damaged (the case then runs again).
-nlohmann::json read_summary(const std::string& run_dir);
 
 /// Writes `path` atomically: inputs, status, cost, every measure, energy per term, shape class.
 void write_results(const std::string& path, const config::Study& study, const std::string& cases_dir,

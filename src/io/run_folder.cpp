@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "analysis/shape_measures.h"
@@ -248,6 +249,16 @@ nlohmann::json stability_json(const solver::Stability& st) {
                       {"gradient_evaluations", st.gradient_evaluations},
                       {"wall_time_s", st.wall_time}};
   return j;
+}
+
+nlohmann::json read_summary(const std::string& run_dir) {
+  std::ifstream in(fs::path(run_dir) / "summary.json");
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,

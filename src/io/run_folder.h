@@ -18,6 +18,9 @@ std::string run_folder(const config::Scene& s, const std::string& out_option);
 /// The same rule for any named output (a sweep's folder): option, else configured, else out/<name>.
 std::string output_folder(const std::string& name, const std::string& configured, const std::string& out_option);
 
+/// A run folder's summary.json, or null if it is missing or damaged (a sweep's case then runs again).
+nlohmann::json read_summary(const std::string& run_dir);
+
 /// Summary of a finished (or stopped) run; the keys are the stable contract documented in README.
 nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const solver::Result& r);
 

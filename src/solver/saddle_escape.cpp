@@ -10,7 +10,10 @@ namespace rbc::solver {
 namespace {
 
 // The displacement t·m (m scaled to a largest vertex move of 1) that lowers U most along ±m: t
-// from 2 % of the mean edge up, doubling while U keeps falling, on each side. Returns 0 when
+// from 1e-4 of the mean edge up, doubling while U keeps falling, on each side. Small first: under
+// an exact-|θ| DIAD term the saddle's quadratic picture holds only until the flattest hinge's θ
+// crosses zero (measured, extremes matrix kad = 1.8e5 classic: U rose on both sides at 2 % of
+// the edge, λ₁ = −0.10 ε/µm²). Returns 0 when
 // neither side lowers U (the saddle is then too shallow to leave at this resolution). Counts its
 // energy evaluations into `evaluations`.
 double escape_step(energy::Model& model, const std::vector<double>& x, const std::vector<double>& m, double e0,
@@ -19,7 +22,7 @@ double escape_step(energy::Model& model, const std::vector<double>& x, const std
   std::vector<double> y(x.size());
   for (double sign : {1.0, -1.0}) {
     double previous = e0;
-    for (double t = 0.02 * edge; t <= 4 * edge; t *= 2) {
+    for (double t = 1e-4 * edge; t <= 4 * edge; t *= 2) {
       for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] + sign * t * m[i];
       const double e = model.evaluate(y).total;
       ++evaluations;

@@ -82,7 +82,7 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
     for (int j = 0; j < model.mesh().num_edges(); ++j) {
       const double t = std::abs(g.angle(j));
       if (t >= geometry::kCornerAngle) {
-        smallest = std::min(smallest, t / g.length(j));
+        smallest = std::min(smallest, t * g.length(j));
         continue;
       }
       ++s.corner_hinges;
