@@ -78,6 +78,16 @@ TEST(Stability, LowestEigenvaluesMatchADenseFiniteDifferenceHessian) {
     ASSERT_EQ(static_cast<int>(rest.size()), n - 6);
     for (int i = 0; i < so.modes; ++i) EXPECT_NEAR(s.lowest[i], rest[i], 1e-6 * std::abs(rest[i])) << i;
     EXPECT_EQ(s.verdict, "minimum");  // measured: λ_min 20.6 (nonlinear), 25.0 (classic) ε/µm²
+    // An independent route to the same curvature, through the energy alone (no gradient): its
+    // second difference along the softest mode m, (U(x + tm) − 2U(x) + U(x − tm)) / t² |m|².
+    const Eigen::Map<const Eigen::VectorXd> m(s.softest_mode.data(), n);
+    const double t = 3e-4;
+    std::vector<double> xp = e.r.x, xm = e.r.x;
+    for (int i = 0; i < n; ++i) xp[i] += t * m[i], xm[i] -= t * m[i];
+    const double second =
+        (e.model->evaluate(xp).total - 2 * e.model->evaluate(e.r.x).total + e.model->evaluate(xm).total) /
+        (t * t * m.squaredNorm());
+    EXPECT_NEAR(second, s.lowest[0], 1e-4 * s.lowest[0]);  // at t = 1e-3: 1.6e-4 apart, the O(t²) error
     EXPECT_GT(s.lowest[0], 100 * s.tolerance);
   }
 }
