@@ -203,15 +203,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                                 : "converged when ‖∇U‖∞ ≤ gtol with the DIAD subgradient s ∈ [−1, 1] at corner "
                                   "hinges taken from the last smoothed stage; gradient_inf_norm is the raw "
                                   "exact-|θ| gradient"}};
-  if (r.stability.computed) {
-    out["stability"] = stability_json(r.stability);
-    // λ in per-vertex coordinates falls as 1/#V under refinement (a smooth mode's Σ|u|² grows with
-    // #V); λ #V / A, the eigenvalue of the lumped-mass problem H u = λ (A/#V) u, does not.
-    nlohmann::json per_area = nlohmann::json::array();
-    for (double l : r.stability.lowest) per_area.push_back(finite_or_null(l * model.mesh().num_vertices() / m.area));
-    out["stability"]["lowest_eigenvalues_per_area"] = per_area;
-    out["stability"]["units_per_area"] = "ε/µm⁴ (λ #V / A: converges under mesh refinement)";
-  }
+  if (r.stability.computed) out["stability"] = stability_json(r.stability);
   if (!r.escapes.empty()) {
     nlohmann::json esc = nlohmann::json::array();
     for (const solver::Escape& e : r.escapes)
@@ -234,6 +226,8 @@ nlohmann::json stability_json(const solver::Stability& st) {
   nlohmann::json j = {{"lowest_eigenvalues", finite(st.lowest)},
                       {"residuals", finite(st.residuals)},
                       {"units", "ε/µm² (eigenvalues of the Hessian in simulation units)"},
+                      {"lowest_eigenvalues_per_area", finite(st.lowest_per_area)},
+                      {"units_per_area", "ε/µm⁴ (λ #V / A: converges under mesh refinement)"},
                       {"rigid_modes_removed", st.rigid_modes_removed},
                       {"held", st.held},
                       {"corner_hinges_held", st.corner_hinges},

@@ -28,7 +28,6 @@ HessianProduct::HessianProduct(Problem& problem, std::vector<double> x, unsigned
     const Eigen::VectorXd l = N.colPivHouseholderQr().solve(Eigen::Map<const Eigen::VectorXd>(g.data(), n));
     for (int k = 0; k < m; ++k) lambda_[k] = l[k];
   }
-  lagrangian_gradient(x_, gradient_);
 }
 
 void HessianProduct::lagrangian_gradient(std::span<const double> y, std::vector<double>& out) {

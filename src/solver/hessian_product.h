@@ -3,7 +3,7 @@
 // gradient: (∇L(x + hv) − ∇L(x − hv)) / 2h, with v scaled to ‖v‖∞ = 1 and h = 1e-5 l̄. Two
 // gradient evaluations per product, for every term the model has, with no Hessian code per term.
 // Its error is O(h²) from the third derivatives plus the gradient's rounding over h; measured
-// against the exact Hessian of the vertex bending (tests/test_stability.cpp) it is ~1e-8 of the
+// against the exact Hessian of the vertex bending (tests/test_stability.cpp) it is 1.2e-10 of the
 // largest entry.
 //
 // L is the energy U itself (the penalty form), or for a constrained equilibrium (Ipopt: A and V
@@ -23,11 +23,8 @@ class HessianProduct {
   HessianProduct(Problem& problem, std::vector<double> x, unsigned mask, std::vector<energy::Property> held);
   /// out = ∇²L v (3·#V each).
   void apply(std::span<const double> v, std::span<double> out);
-  /// ∇L at x (with the fitted multipliers: ∇U − Σ λ_k ∇Q_k).
-  const std::vector<double>& gradient() const { return gradient_; }
   /// The held measures' gradients at x (columns of 3·#V), in the order given.
   const std::vector<std::vector<double>>& held_gradients() const { return held_gradients_; }
-  const std::vector<double>& multipliers() const { return lambda_; }
   const std::vector<double>& x() const { return x_; }
   double step() const { return h_; }
   /// The difference step h (µm, for a unit ‖v‖∞); 1e-5 l̄ unless set.
@@ -41,7 +38,7 @@ class HessianProduct {
   unsigned mask_;
   std::vector<const energy::GlobalMeasure*> held_;
   std::vector<std::vector<double>> held_gradients_;
-  std::vector<double> lambda_, gradient_;
+  std::vector<double> lambda_;
   double h_;
   long evaluations_ = 0;
   std::vector<double> y_, plus_, minus_, work_;

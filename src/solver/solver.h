@@ -60,7 +60,10 @@ struct Regularisation {
 /// Whether the end state is a minimum (solver/stability.h).
 struct Stability {
   bool computed = false;
-  std::vector<double> lowest;        // the k lowest eigenvalues, ascending (ε/µm²)
+  std::vector<double> lowest;  // the k lowest eigenvalues, ascending (ε/µm²)
+  // λ #V / A (ε/µm⁴): the lumped-mass eigenvalues, which converge under refinement where λ falls
+  // as 1/#V (a smooth mode's Σ|u|² grows with #V).
+  std::vector<double> lowest_per_area;
   std::vector<double> residuals;     // ‖Hv − λv‖ of each (ε/µm²)
   std::vector<double> softest_mode;  // the eigenvector of the lowest, 3·#V, largest vertex displacement 1
   int rigid_modes_removed = 0;       // 6 (fewer for a degenerate point set)

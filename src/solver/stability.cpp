@@ -6,6 +6,7 @@
 #include <random>
 
 #include "geometry/geometry.h"
+#include "geometry/totals.h"
 #include "mesh/tangential_relaxation.h"
 #include "solver/hessian_product.h"
 #include "solver/kink_continuation.h"
@@ -138,6 +139,8 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   s.iterations = e.iterations;
   s.converged = e.converged;
   s.lowest.assign(e.values.data(), e.values.data() + e.values.size());
+  const double vertex_area = geometry::total_area(model.mesh(), x) / model.mesh().num_vertices();
+  for (double l : s.lowest) s.lowest_per_area.push_back(l / vertex_area);
   s.residuals.assign(e.residuals.data(), e.residuals.data() + e.residuals.size());
   s.finite = e.values.allFinite() && e.vectors.allFinite();
 
