@@ -68,8 +68,8 @@ int stability(const std::string& run_dir, int modes, bool plot) {
   }
   std::printf("  written: %s, %s; picture: %s\n", (d / "stability.json").c_str(), (d / "mode.vtp").c_str(),
               picture.c_str());
-  if (!st.converged || !st.finite) return kNotConverged;
-  return st.verdict == "saddle" ? kCheckFailed : kOk;
+  // As documented: 0 minimum, 1 saddle, 3 undecided (whatever made it so).
+  return st.verdict == "minimum" ? kOk : st.verdict == "saddle" ? kCheckFailed : kNotConverged;
 }
 
 }  // namespace rbc::app
