@@ -34,6 +34,11 @@ if(RBC_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   target_link_libraries(rbc_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# Eigen would run its dense products on OpenMP threads of its own whenever OpenMP is on. Ours are
+# tall and skinny (LOBPCG's n × k blocks, k ≤ 10), where its threads synchronise by spinning: on
+# this 2-core machine with one other busy process, the level-4 stability certificate took 1.2–3.6 s
+# with them and 0.95 s without. Threads are the solver's own decision (the gradient loops).
+target_compile_definitions(rbc_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 # The one CGAL translation unit, behind a plain-array header (compile cost and licence contained here).
 add_library(rbc_cgal STATIC mesh/cgal_tools.cpp)
@@ -113,7 +118,7 @@ endif()
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
-add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp solver/hessian_product.cpp solver/lobpcg.cpp solver/stability.cpp solver/sparse_factor.cpp solver/saddle_escape.cpp
+add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/block_assembly.cpp solver/target_staging.cpp solver/lbfgs.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp solver/hessian_product.cpp solver/lobpcg.cpp solver/stability.cpp solver/sparse_factor.cpp solver/saddle_escape.cpp
             solver/nlopt_lbfgs.cpp solver/split_hinges.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)
 # CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) for the supernodal factorisations; Eigen's own

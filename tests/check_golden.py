@@ -42,9 +42,15 @@ for name in sorted(f[:-5] for f in os.listdir(here) if f.endswith(".json")):
     if rc != g["exit_code"] or s["stop_reason"] != g["stop_reason"]:
         bad.append(f"exit {rc} ({s['stop_reason']}), expected {g['exit_code']} ({g['stop_reason']})")
     rel, ab = g["tolerance"]["relative"], g["tolerance"]["absolute"]
+    # An energy term is compared relative to the total energy, not to itself: the penalties on A, V
+    # and ΔA are small residues of the stop point, and the last bits of libm (its FMA and non-FMA
+    # paths differ between CPUs) moved the level-3 discocyte's volume energy by 4.6e-6 of itself,
+    # 5e-9 of the total, between two machines of this kind building and running the same commit.
+    total = abs(g["observables"].get("energy.total", 0))
     for k, want in g["observables"].items():
         got = now.get(k)
-        if got is None or abs(got - want) > ab + rel * abs(want):
+        scale = max(abs(want), total) if k.startswith("energy.") else abs(want)
+        if got is None or abs(got - want) > ab + rel * scale:
             bad.append(f"{k}: {got} against {want}")
     checked += 1
     failures += bool(bad)

@@ -11,6 +11,7 @@
 
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
+#include "solver/block_assembly.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
 
@@ -186,3 +187,56 @@ TEST(Registry, EveryPropertyInEveryLawPassesTheGradientChecks) {
 }
 
 }  // namespace
+
+// The full preconditioner's assembly: the blocks compressed straight into the lower triangle must
+// give the matrix the blocks define (the dense sum, arrival order, the shift last: bit for bit),
+// with each column's rows strictly increasing, as a factorisation expects.
+TEST(BlockAssembly, CompressesTheBlocksIntoTheLowerTriangleExactly) {
+  const test::PerturbedSfs m(1, 0.02, 9);
+  energy::ModelParams p = test::all_terms(energy::TermForm::Nonlinear);
+  p.diad_smoothing = 0.05;
+  energy::Model model(m.sfs.mesh, m.x, at_rest(p, m.sfs.mesh, m.x), true);
+  const int n = model.dimension();
+  test::DenseSink dense(n);
+  solver::BlockAssembly blocks(n / 3);
+  model.gauss_newton(m.x, dense);
+  model.gauss_newton(m.x, blocks);
+  const double shift = 0.37;
+  Eigen::SparseMatrix<double> K;
+  blocks.assemble(shift, K);
+  ASSERT_TRUE(K.isCompressed());
+  ASSERT_EQ(K.rows(), n);
+  std::vector<double> seen(static_cast<std::size_t>(n) * n, 0.0);
+  for (int c = 0; c < n; ++c) {
+    int previous = c - 1;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) {
+      ASSERT_GT(it.row(), previous) << "column " << c;
+      previous = static_cast<int>(it.row());
+      seen[it.row() * n + c] = it.value();
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j)
+      EXPECT_EQ(seen[i * n + j], dense.H[i * n + j] + (i == j ? shift : 0.0)) << i << "," << j;
+}
+
+// By hand: a block given twice is summed, a vertex without blocks keeps the shift alone, and only
+// the lower half of a diagonal block is stored.
+TEST(BlockAssembly, SumsDuplicatesAndKeepsEveryDiagonal) {
+  solver::BlockAssembly blocks(3);
+  const double a[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9}, d[9] = {10, -1, -1, -1, 20, -1, -1, -1, 30};
+  blocks.add(2, 0, a);
+  blocks.add(1, 1, d);
+  blocks.add(2, 0, a);
+  Eigen::SparseMatrix<double> K;
+  blocks.assemble(0.5, K);
+  EXPECT_EQ(K.nonZeros(), 3 * 6 + 9);
+  EXPECT_EQ(K.coeff(6, 0), 2.0);
+  EXPECT_EQ(K.coeff(8, 1), 16.0);
+  EXPECT_EQ(K.coeff(7, 2), 12.0);
+  EXPECT_EQ(K.coeff(0, 0), 0.5);
+  EXPECT_EQ(K.coeff(4, 4), 20.5);
+  EXPECT_EQ(K.coeff(4, 3), -1.0);
+  EXPECT_EQ(K.coeff(3, 4), 0.0);  // upper half: not stored
+  EXPECT_EQ(K.coeff(8, 8), 0.5);
+}

@@ -168,4 +168,53 @@ TEST(Stability, ConstrainedEquilibriumIsCertifiedOnTheTangentSpace) {
               0.02 * penalty.r.stability.lowest[0]);  // measured 5.108 and 5.145
 }
 
+// A saddle of the constrained (Ipopt) problem, from the extremes matrix (level 3, classic,
+// kad = 1.8e5): the step along its softest mode is taken on the constraint set (A and V restored
+// after the step, else the penalty energy rises on both sides and no escape is tried), and the
+// re-minimised state is lower, certified a minimum, and still holds A and V.
+TEST(Stability, ConstrainedSaddleIsLeftOnTheConstraintSet) {
+  std::vector<std::string> scene = {"mesh.level=3",
+                                    "model.form=\"classic\"",
+                                    "moduli.kad=180000",
+                                    "solver.method=\"ipopt\"",
+                                    "solver.stability=\"on\"",
+                                    "solver.escape_saddles=false"};
+  const Equilibrium held = solved(scene);
+  ASSERT_TRUE(held.r.converged && held.r.constrained);
+  EXPECT_EQ(held.r.stability.verdict, "saddle");
+  EXPECT_LT(held.r.stability.lowest[0], -0.1);  // measured −0.274 ε/µm²
+
+  scene.back() = "solver.escape_saddles=true";
+  const Equilibrium escaped = solved(scene);
+  ASSERT_TRUE(escaped.r.converged);
+  ASSERT_FALSE(escaped.r.escapes.empty());
+  const solver::Escape& e = escaped.r.escapes[0];
+  EXPECT_NE(e.step, 0.0);
+  EXPECT_LT(e.energy_after, e.energy_before - 0.1);  // measured 4280.53 → 4279.26 ε
+  EXPECT_EQ(escaped.r.stability.verdict, "minimum");
+  const energy::ModelParams& p = escaped.model->params();
+  solver::Problem problem(*escaped.model, escaped.r.x);
+  EXPECT_NEAR(problem.measure_value(problem.global_measure(energy::Property::TotalArea), escaped.r.x), p.A0,
+              1e-8 * p.A0);
+  EXPECT_NEAR(problem.measure_value(problem.global_measure(energy::Property::Volume), escaped.r.x), p.V0, 1e-8 * p.V0);
+}
+
+// An Ipopt equilibrium with hinges at the exact |θ|'s corner (extremes matrix, level 3, ks = 6000):
+// they are held flat, their pull enters as fitted multipliers and the corner is smoothed inside
+// the products, which are then linear. Before, a held hinge's θ crossed zero at second order
+// along some directions and not others: LOBPCG stopped unconverged after 300 iterations with a
+// tolerance of 2 % of λ₁ (undecided).
+TEST(Stability, CornerHingesHeldFlatGiveAConvergedCertificate) {
+  const Equilibrium e = solved({"mesh.level=3", "moduli.ks=6000", "solver.method=\"ipopt\"", "solver.stability=\"on\"",
+                                "solver.escape_saddles=false"});
+  ASSERT_TRUE(e.r.converged);
+  const solver::Stability& s = e.r.stability;
+  EXPECT_GT(s.corner_hinges, 10);  // measured 56
+  EXPECT_GT(s.corner_smoothing, 0.0);
+  EXPECT_TRUE(s.converged);
+  EXPECT_LT(s.iterations, 100);  // measured 16
+  EXPECT_EQ(s.verdict, "minimum");
+  EXPECT_LT(s.tolerance, 1e-3 * s.lowest[0]);  // measured 7e-4 against λ₁ = 11.05 ε/µm²
+}
+
 }  // namespace

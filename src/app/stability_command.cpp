@@ -48,7 +48,9 @@ int stability(const std::string& run_dir, int modes, bool plot) {
               st.held.empty() ? "" : ", A and V held", st.normal_frame ? ", along the vertex normals" : "");
   for (std::size_t i = 0; i < st.lowest.size(); ++i)
     std::printf("  %2zu  %14.6g   (residual %.2g)\n", i + 1, st.lowest[i], st.residuals[i]);
-  if (st.corner_hinges > 0) std::printf("  %d hinges at the |θ| corner held flat\n", st.corner_hinges);
+  if (st.corner_hinges > 0)
+    std::printf("  %d hinges at the |θ| corner held flat (corner smoothed over %.3g rad in the products)\n",
+                st.corner_hinges, st.corner_smoothing);
   std::printf("  %s; %d iterations, %ld gradient evaluations, %.2f s%s\n", st.method.c_str(), st.iterations,
               st.gradient_evaluations, st.wall_time, st.converged ? "" : " (NOT CONVERGED)");
 

@@ -231,6 +231,7 @@ nlohmann::json stability_json(const solver::Stability& st) {
                       {"rigid_modes_removed", st.rigid_modes_removed},
                       {"held", st.held},
                       {"corner_hinges_held", st.corner_hinges},
+                      {"corner_smoothing_rad", st.corner_smoothing},
                       {"normal_frame", st.normal_frame},
                       {"equilibrium", st.equilibrium},
                       {"is_minimum", st.is_minimum()},

@@ -9,7 +9,9 @@
 // L is the energy U itself (the penalty form), or for a constrained equilibrium (Ipopt: A and V
 // held) its Lagrangian U − Σ λ_k Q_k with the multipliers fitted by least squares to
 // ∇U = Σ λ_k ∇Q_k at x, so that only the Hessian's restriction to the constraints' tangent space is
-// meaningful (stability.h projects onto it).
+// meaningful (stability.h projects onto it). Hinge angles held at θ_j = 0 (the DIAD corner) enter
+// the same way, as constraints θ_j with multipliers μ_j fitted together with the λ_k (minimum
+// norm, since flat hinges' ∇θ can be dependent): their curvature −μ_j ∇²θ_j is part of ∇²L.
 #include <span>
 #include <vector>
 
@@ -19,11 +21,13 @@ namespace rbc::solver {
 
 class HessianProduct {
  public:
-  /// At x, over the terms in `mask`; `held`: the global measures held as constraints (may be empty).
-  HessianProduct(Problem& problem, std::vector<double> x, unsigned mask, std::vector<energy::Property> held);
+  /// At x, over the terms in `mask`; `held`: the global measures held as constraints, `hinges`:
+  /// the hinges whose angle is held (either may be empty).
+  HessianProduct(Problem& problem, std::vector<double> x, unsigned mask, std::vector<energy::Property> held,
+                 std::vector<int> hinges = {});
   /// out = ∇²L v (3·#V each).
   void apply(std::span<const double> v, std::span<double> out);
-  /// The held measures' gradients at x (columns of 3·#V), in the order given.
+  /// The held measures' gradients at x, then the held hinges' ∇θ_j (columns of 3·#V), in the order given.
   const std::vector<std::vector<double>>& held_gradients() const { return held_gradients_; }
   const std::vector<double>& x() const { return x_; }
   double step() const { return h_; }
@@ -38,7 +42,8 @@ class HessianProduct {
   unsigned mask_;
   std::vector<const energy::GlobalMeasure*> held_;
   std::vector<std::vector<double>> held_gradients_;
-  std::vector<double> lambda_;
+  std::vector<int> hinges_;
+  std::vector<double> lambda_, mu_;  // multipliers of the held measures and hinge angles
   double h_;
   long evaluations_ = 0;
   std::vector<double> y_, plus_, minus_, work_;

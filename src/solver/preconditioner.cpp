@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "solver/triplet_sink.h"
-
 namespace rbc::solver {
 namespace {
 
@@ -51,8 +49,11 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 }  // namespace
 
 Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKind kind)
-    : problem_(problem), sigma_(sigma), kind_(kind) {
+    : problem_(problem), sigma_(sigma), kind_(kind), blocks_(problem.mesh().num_vertices()) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
+  // A hinge gives 10 blocks, a spring 3, a triangle 6: ~17 per edge with the dihedral bending,
+  // more with the vertex bending's 2-ring (the store grows if needed).
+  if (kind_ == PreconditionerKind::Full) blocks_.reserve(24 * static_cast<std::size_t>(problem.mesh().num_edges()));
   work_.resize(problem.dimension());
 }
 
@@ -65,11 +66,8 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     gn = problem_.gauss_newton(x, sink);
     K_.diagonal().array() += sigma_;
   } else {
-    TripletSink sink;
-    gn = problem_.gauss_newton(x, sink);
-    for (int i = 0; i < n; ++i) sink.t.emplace_back(i, i, sigma_);
-    K_.resize(n, n);
-    K_.setFromTriplets(sink.t.begin(), sink.t.end());
+    gn = problem_.gauss_newton(x, blocks_);
+    blocks_.assemble(sigma_, K_);
   }
   if (kind_ == PreconditionerKind::Vertex) {
     if (!analysed_) ldlt_.analyzePattern(K_);  // the pattern is fixed by the mesh

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "solver/block_assembly.h"
 #include "solver/options.h"
 #include "solver/problem.h"
 #include "solver/sparse_factor.h"
@@ -34,6 +35,7 @@ class Preconditioner {
   Problem& problem_;
   double sigma_;
   PreconditionerKind kind_;
+  BlockAssembly blocks_;           // full: the Gauss–Newton blocks, gathered before compression
   Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;  // vertex
   SparseFactor factor_;                                                                             // block, full

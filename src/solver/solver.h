@@ -69,6 +69,7 @@ struct Stability {
   int rigid_modes_removed = 0;       // 6 (fewer for a degenerate point set)
   std::vector<std::string> held;     // measures held (constrained equilibrium): their gradients projected out too
   int corner_hinges = 0;             // exact-|θ| DIAD hinges at the corner, held flat
+  double corner_smoothing = 0;       // rad: the width w of the corner's quartic in the products (0: none)
   bool normal_frame = false;         // fluid membrane: taken along the vertex normals
   bool equilibrium = true;           // the run converged (else the verdict is undecided: not an equilibrium)
   std::string verdict;               // minimum | saddle | undecided

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include "geometry/geometry.h"
@@ -54,7 +55,41 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   s.method = std::string("LOBPCG (k = ") + std::to_string(so.modes) + " + " + std::to_string(so.guards) +
              ") on central differences of the analytic gradient, preconditioned by the full Gauss–Newton " +
              SparseFactor::backend();
-  Problem problem(model, x);
+  // Under an exact-|θ| DIAD term, the hinges at its corner are held flat (see the header). The
+  // others bound the difference step, and the width of a corner smoothing that makes the products
+  // linear: with the exact |θ|, a held hinge's θ still moves at second order along a step, and
+  // wherever that crosses zero its sign(θ) ∇²θ term flips with the direction v (measured on the
+  // extremes matrix's Ipopt runs with 24–108 corner hinges: the fresh product of LOBPCG's own
+  // converged vector had residual 4.5 where LOBPCG's running one said 0.11, and 10 runs stopped
+  // unconverged at 300 iterations). Inside the width w the corner is the kink continuation's
+  // quartic (slope 0 at θ = 0); each held hinge's pull is its fitted multiplier μ_j instead.
+  std::vector<int> corner;
+  double smallest_length_angle = std::numeric_limits<double>::infinity(),
+         smallest_angle = std::numeric_limits<double>::infinity();
+  if (exact_diad(model)) {
+    Problem probe(model, x);
+    const geometry::Geometry& g = probe.geometry_at(x, geometry::kAngles);
+    for (int j = 0; j < model.mesh().num_edges(); ++j) {
+      const double t = std::abs(g.angle(j));
+      if (t < geometry::kCornerAngle) {
+        corner.push_back(j);
+      } else {
+        smallest_length_angle = std::min(smallest_length_angle, t * g.length(j));
+        smallest_angle = std::min(smallest_angle, t);
+      }
+    }
+  }
+  s.corner_hinges = static_cast<int>(corner.size());
+  std::optional<energy::Model> smoothed;
+  const double width = std::min(1e-3, smallest_angle / 2);
+  if (!corner.empty() && width > 2 * geometry::kCornerAngle) {
+    energy::ModelParams p = model.params();
+    p.diad_corner = width;
+    smoothed.emplace(model.with_params(p));
+    s.corner_smoothing = width;
+  }
+  energy::Model& used = smoothed ? *smoothed : model;
+  Problem problem(used, x);
   // A fluid membrane (the regulariser ran) has no tangential stiffness and was not made
   // stationary along the surface: its certificate is taken in the normal frame, where the
   // minimiser's stop rule holds (solver/regularisation.h).
@@ -71,33 +106,14 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
         if (terms[i]->property() == p) mask &= ~(1u << i);
     for (energy::Property p : held) s.held.emplace_back(energy::property_key(p));
   }
-  HessianProduct H(problem, x, mask, held);
-  // The space searched: orthogonal to the rigid modes, the held measures' gradients, and under an
-  // exact-|θ| DIAD term the gradients of the corner hinges' angles (see the header).
+  HessianProduct H(problem, x, mask, held, corner);
+  // A difference step that moves no other hinge's θ across zero: |Δθ| ≲ 4h/l ≤ |θ|/10.
+  if (exact_diad(model)) H.set_step(std::min(H.step(), smallest_length_angle / 40));
+  // The space searched: orthogonal to the rigid modes, the held measures' gradients and the held
+  // hinges' ∇θ.
   const Eigen::Index n = static_cast<Eigen::Index>(x.size());
   std::vector<Eigen::VectorXd> held_directions;
   for (const auto& g : H.held_gradients()) held_directions.push_back(Eigen::Map<const Eigen::VectorXd>(g.data(), n));
-  if (exact_diad(model)) {
-    const geometry::Geometry& g = problem.geometry_at(x, geometry::kAngles);
-    double smallest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < model.mesh().num_edges(); ++j) {
-      const double t = std::abs(g.angle(j));
-      if (t >= geometry::kCornerAngle) {
-        smallest = std::min(smallest, t * g.length(j));
-        continue;
-      }
-      ++s.corner_hinges;
-      double grad[12];
-      g.angle_gradient(j, grad);
-      const mesh::Edge& e = model.mesh().edges()[j];
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
-      const int vertices[4] = {e.v1, e.v2, e.w3, e.w4};
-      for (int k = 0; k < 4; ++k) d.segment<3>(3 * vertices[k]) += Eigen::Map<const Eigen::Vector3d>(grad + 3 * k);
-      held_directions.push_back(d);
-    }
-    // A difference step that moves no other hinge's θ across zero: |Δθ| ≲ 4h/l ≤ |θ|/10.
-    H.set_step(std::min(H.step(), smallest / 40));
-  }
   Eigen::MatrixXd C = rigid_modes(x);
   s.rigid_modes_removed = static_cast<int>(C.cols());
   if (s.normal_frame) {
@@ -109,13 +125,28 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
 
   Preconditioner pre(problem, o.sigma, PreconditionerKind::Full);
   const bool have_pre = pre.rebuild(x);
+  auto precondition = [&](const Eigen::MatrixXd& R, Eigen::MatrixXd& W) {
+    pre.apply(R, W);
+    for (Eigen::Index j = 0; j < W.cols(); ++j) problem.project(std::span<double>(W.col(j).data(), n));
+  };
+  // The preconditioner restricted to the complement of C, T_C = T − TC (CᵀTC)⁻¹ CᵀT: T_C R solves
+  // the Gauss–Newton system with the C-directions held, where LOBPCG's own cut of the C-part off
+  // T R is not a solve. Measured on five extremes-matrix Ipopt states with 40–108 corner hinges
+  // held: 107 LOBPCG iterations in all against 117 with the cut alone (the level-4 discocyte,
+  // C = the rigid modes: 11 either way); its cost is one solve with C's columns.
+  Eigen::MatrixXd TC;
+  Eigen::LDLT<Eigen::MatrixXd> CTC;
+  if (have_pre) {
+    precondition(C, TC);
+    CTC.compute(C.transpose() * TC);
+  }
   auto T = [&](const Eigen::MatrixXd& R, Eigen::MatrixXd& W) {
     if (!have_pre) {
       W = R;
       return;
     }
-    pre.apply(R, W);
-    for (Eigen::Index j = 0; j < W.cols(); ++j) problem.project(std::span<double>(W.col(j).data(), n));
+    precondition(R, W);
+    W -= TC * CTC.solve(C.transpose() * W);
   };
   auto A = [&](const Eigen::MatrixXd& V, Eigen::MatrixXd& AV) {
     // P H P with P the projector off C (V is already orthogonal to C; H V need not be).
@@ -146,7 +177,7 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
 
   // The eigenvalue's uncertainty: its Rayleigh quotient with twice the difference step.
   const Eigen::VectorXd soft = e.vectors.col(0);
-  HessianProduct coarse(problem, x, mask, held);
+  HessianProduct coarse(problem, x, mask, held, corner);
   coarse.set_step(2 * H.step());
   const double drift = std::abs(rayleigh(coarse, soft) - e.values[0]);
   s.tolerance = std::max(10 * drift, 1e-8 * scale);

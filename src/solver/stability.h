@@ -18,12 +18,16 @@
 // Two kinds of state need more than the plain Hessian:
 // - an exact-|θ| DIAD term with hinges at its corner (|θ| < 1e-5 rad, where the kink continuation
 //   leaves them): there U has no Hessian, and moving such a hinge off θ = 0 raises U at first
-//   order (the subgradient rule holds), so those hinges are held flat, their ∇θ projected out like
-//   a constraint, and the difference step is made small enough that no other hinge's θ crosses
-//   zero. Holding them is the honest reading of a corner; an ϵ-smoothing of it would put an
-//   eigenvalue ~U′ D0 l / ϵ there, and where U′ < 0 (DIAD pushing ΔA′ up) a large negative one
-//   that depends only on ϵ (measured at the level-4 discocyte with ϵ = 1e-3 rad on the hinges
-//   with |θ| < 1e-3: λ_min = −2.8e4 ε/µm² against +1.25 exact).
+//   order (the subgradient rule holds), so those hinges are held flat: constraints θ_j = 0 whose
+//   ∇θ is projected out, whose pull is a fitted multiplier μ_j (so their curvature −μ_j ∇²θ_j is
+//   in the Hessian, hessian_product.h), and inside whose corner the products use the kink
+//   continuation's quartic of width w = min(1e-3, ½ the smallest other |θ|) rad (reported as
+//   corner_smoothing_rad), which keeps the products linear. The difference step is made small
+//   enough that no other hinge's θ crosses zero. Holding them is the honest reading of a corner;
+//   an ϵ-smoothing of the whole term would put an eigenvalue ~U′ D0 l / ϵ there, and where U′ < 0
+//   (DIAD pushing ΔA′ up) a large negative one that depends only on ϵ (measured at the level-4
+//   discocyte with ϵ = 1e-3 rad on the hinges with |θ| < 1e-3: λ_min = −2.8e4 ε/µm² against +1.25
+//   exact).
 // - a fluid membrane (the regulariser ran): the certificate is taken in the normal frame, since
 //   tangential moves only reparametrise the surface and the stop rule holds along the normals.
 #include <Eigen/Dense>
