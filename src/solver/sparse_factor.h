@@ -22,6 +22,7 @@ class SparseFactor {
   static const char* backend();
 
  private:
+  void analyse(const Eigen::SparseMatrix<double>& K);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
