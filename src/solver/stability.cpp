@@ -60,7 +60,7 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   // linear: with the exact |θ|, a held hinge's θ still moves at second order along a step, and
   // wherever that crosses zero its sign(θ) ∇²θ term flips with the direction v (measured on the
   // extremes matrix's Ipopt runs with 24–108 corner hinges: the fresh product of LOBPCG's own
-  // converged vector had residual 4.5 where LOBPCG's running one said 0.11, and 10 runs stopped
+  // converged vector had residual 4.5 where LOBPCG's running one said 0.11, and 13 runs stopped
   // unconverged at 300 iterations). Inside the width w the corner is the kink continuation's
   // quartic (slope 0 at θ = 0); each held hinge's pull is its fitted multiplier μ_j instead.
   std::vector<int> corner;
