@@ -49,12 +49,16 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 }  // namespace
 
 Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKind kind)
-    : problem_(problem), sigma_(sigma), kind_(kind), blocks_(problem.mesh().num_vertices()) {
+    : problem_(problem),
+      sigma_(sigma),
+      kind_(kind),
+      blocks_(problem.mesh().num_vertices()),
+      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal
+                                               : SparseFactor::Storage::Simplicial) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
   // A hinge gives 10 blocks, a spring 3, a triangle 6: ~17 per edge with the dihedral bending,
   // more with the vertex bending's 2-ring (the store grows if needed).
   if (kind_ == PreconditionerKind::Full) blocks_.reserve(24 * static_cast<std::size_t>(problem.mesh().num_edges()));
-  work_.resize(problem.dimension());
 }
 
 bool Preconditioner::rebuild(const std::vector<double>& x) {
@@ -69,14 +73,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     gn = problem_.gauss_newton(x, blocks_);
     blocks_.assemble(sigma_, K_);
   }
-  if (kind_ == PreconditionerKind::Vertex) {
-    if (!analysed_) ldlt_.analyzePattern(K_);  // the pattern is fixed by the mesh
-    analysed_ = true;
-    ldlt_.factorize(K_);
-    ready_ = ldlt_.info() == Eigen::Success;
-  } else {
-    ready_ = factor_.factorize(K_);
-  }
+  ready_ = factor_.factorize(K_);  // vertex: the pattern is fixed by the mesh, analysed once
   const int k = static_cast<int>(gn.u.size());
   U_.resize(n, k);
   w_.resize(k);
@@ -102,30 +99,11 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
   const int n = problem_.dimension();
   out.resize(n);
   if (kind_ == PreconditionerKind::Vertex) {
-    // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K = P⁻¹ L D Lᵀ P, solved
-    // together in one pass over the factor (Eigen's solve would traverse it once per column).
+    // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K, solved together.
     const int m = n / 3;
-    const Eigen::SparseMatrix<double>& L = ldlt_.matrixL().nestedExpression();
-    const Eigen::VectorXd& D = ldlt_.vectorD();
-    const int* perm = ldlt_.permutationP().indices().data();
-    const int* outer = L.outerIndexPtr();
-    const int* inner = L.innerIndexPtr();
-    const double* val = L.valuePtr();
-    double* y = work_.data();
-    for (int i = 0; i < m; ++i)
-      for (int k = 0; k < 3; ++k) y[3 * perm[i] + k] = v[3 * i + k];
-    for (int j = 0; j < m; ++j)  // L y = b (unit diagonal)
-      for (int e = outer[j]; e < outer[j + 1]; ++e)
-        if (const int i = inner[e]; i != j)
-          for (int k = 0; k < 3; ++k) y[3 * i + k] -= val[e] * y[3 * j + k];
-    for (int j = 0; j < m; ++j)
-      for (int k = 0; k < 3; ++k) y[3 * j + k] /= D[j];
-    for (int j = m - 1; j >= 0; --j)  // Lᵀ y = D⁻¹ y
-      for (int e = outer[j]; e < outer[j + 1]; ++e)
-        if (const int i = inner[e]; i != j)
-          for (int k = 0; k < 3; ++k) y[3 * j + k] -= val[e] * y[3 * i + k];
-    for (int i = 0; i < m; ++i)
-      for (int k = 0; k < 3; ++k) out[3 * i + k] = y[3 * perm[i] + k];
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    const Eigen::MatrixXd xyz = factor_.solve(Eigen::MatrixXd(Eigen::Map<const Rows>(v.data(), m, 3)));
+    Eigen::Map<Rows>(out.data(), m, 3) = xyz;
   } else {
     Eigen::Map<Eigen::VectorXd>(out.data(), n) =
         factor_.solve(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n)));

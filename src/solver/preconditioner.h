@@ -1,6 +1,6 @@
 #pragma once
 // P = Σ_e U″(δ_e) ∇δ_e∇δ_eᵀ (springs, triangles, bending edges) + σI, factorised by a sparse
-// LDLᵀ, plus the global terms (A, V, ΔA, ΔA′) as rank-one updates applied through Woodbury.
+// Cholesky (sparse_factor.h), plus the global terms (A, V, ΔA, ΔA′) as rank-one updates applied through Woodbury.
 // Measured (src/solver/README.md): it takes the condition number at the minimum from ~4e4 to ~4.
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -15,8 +15,8 @@
 namespace rbc::solver {
 
 /// PreconditionerKind (options.h):
-/// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact, ~0.3 s per LDLᵀ at 2562 vertices: the
-///         bending hinges couple 2-rings, so the factor fills to ~1.9 M entries);
+/// full:   the 3·#V × 3·#V Gauss–Newton matrix (exact; the bending hinges couple 2-rings, so the
+///         factor fills to ~1.5 M entries at 2562 vertices, ~0.14 s per factorisation);
 /// vertex: its isotropic part K ⊗ I₃, K_ab = trace(block_ab)/3 on the 1-ring (2-ring hinge couplings
 ///         moved to the diagonal), factorised at #V × #V.
 
@@ -37,13 +37,10 @@ class Preconditioner {
   PreconditionerKind kind_;
   BlockAssembly blocks_;           // full: the Gauss–Newton blocks, gathered before compression
   Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;  // vertex
-  SparseFactor factor_;                                                                             // block, full
-  bool analysed_ = false;
-  mutable std::vector<double> work_;  // scratch of apply(): no allocation per iteration
-  Eigen::MatrixXd U_, Z_;             // global gradients u_k and B⁻¹u_k (columns)
-  Eigen::VectorXd w_;                 // their weights
-  Eigen::MatrixXd small_;             // I + W UᵀZ, factorised below
+  SparseFactor factor_;
+  Eigen::MatrixXd U_, Z_;  // global gradients u_k and B⁻¹u_k (columns)
+  Eigen::VectorXd w_;      // their weights
+  Eigen::MatrixXd small_;  // I + W UᵀZ, factorised below
   Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
   bool ready_ = false;
 };

@@ -71,6 +71,23 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
           r = lbfgs(problem, o, hooks, mon);
         }
       }
+      if (r.stop_reason == "stalled" && o.preconditioner == PreconditionerKind::Vertex &&
+          !stopped_at_kink(problem, o, r)) {
+        // The vertex preconditioner drops the bending hinges' 2-ring couplings and the blocks'
+        // anisotropy; where that leaves the iteration crawling (the level-3 kb = 9600 case: a
+        // stall at 1416 evaluations, 5.5 ε above the minimum, that rounding alone can bring or
+        // take away), it goes on from the stalled point with the full Gauss–Newton matrix.
+        note += "stalled with the vertex preconditioner after " + std::to_string(problem.evaluations()) +
+                " evaluations; continued with the full one; ";
+        Options full = o;
+        full.preconditioner = PreconditionerKind::Full;
+        Checkpoint from{"lbfgs", r.iterations, 0, 0, 0, 0, 0, r.x, {}, r.x_previous, {}};
+        Hooks continued_hooks = hooks;
+        continued_hooks.resume = &from;
+        const int factorizations = r.factorizations;
+        r = lbfgs(problem, full, continued_hooks, mon);
+        r.factorizations += factorizations;
+      }
       if (stopped_at_kink(problem, o, r)) r = continue_through_kink(problem, o, hooks, mon, r);
       break;
     }

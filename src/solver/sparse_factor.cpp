@@ -8,14 +8,18 @@ namespace rbc::solver {
 
 struct SparseFactor::Impl {
 #ifdef RBC_HAVE_CHOLMOD
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
 #else
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int> > llt;
 #endif
   bool analysed = false;
 };
 
-SparseFactor::SparseFactor() : impl_(std::make_unique<Impl>()) {}
+SparseFactor::SparseFactor([[maybe_unused]] Storage storage) : impl_(std::make_unique<Impl>()) {
+#ifdef RBC_HAVE_CHOLMOD
+  impl_->llt.setMode(storage == Storage::Supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodLDLt);
+#endif
+}
 
 void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
 #ifdef RBC_HAVE_CHOLMOD
@@ -53,7 +57,7 @@ Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
 
 const char* SparseFactor::backend() {
 #ifdef RBC_HAVE_CHOLMOD
-  return "cholmod supernodal LLT";
+  return "cholmod (METIS ordering)";
 #else
   return "eigen simplicial LDLT";
 #endif

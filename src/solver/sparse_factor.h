@@ -1,9 +1,9 @@
 #pragma once
 // A Cholesky factorisation of a sparse symmetric positive definite matrix given by its lower
-// triangle, whose pattern is analysed once and refactorised with new values: CHOLMOD's
-// supernodal LLᵀ (SuiteSparse) when the build found it, Eigen's simplicial LDLᵀ otherwise.
-// Measured at 2562 vertices on the full Gauss–Newton matrix (docs/stability.md): the supernodal
-// factor is several times faster, and the gap grows with the mesh.
+// triangle, whose pattern is analysed once and refactorised with new values: CHOLMOD
+// (SuiteSparse, METIS ordering) when the build found it, Eigen's simplicial LDLᵀ otherwise.
+// Measured at 2562 vertices on the full Gauss–Newton matrix (docs/stability.md): CHOLMOD's
+// supernodal factor is several times faster, and the gap grows with the mesh.
 #include <Eigen/Sparse>
 #include <memory>
 
@@ -11,7 +11,11 @@ namespace rbc::solver {
 
 class SparseFactor {
  public:
-  SparseFactor();
+  /// How the factor is stored. Supernodal (dense blocks, BLAS-3) pays where the factor fills, as
+  /// the full Gauss–Newton matrix's does; simplicial where it stays sparse, as the vertex
+  /// matrix's 1-ring does (src/solver/README.md). Eigen's fallback is always simplicial.
+  enum class Storage { Supernodal, Simplicial };
+  explicit SparseFactor(Storage storage = Storage::Supernodal);
   ~SparseFactor();
   /// Factorises K (lower triangle; the pattern of the first call is analysed and kept).
   bool factorize(const Eigen::SparseMatrix<double>& K);
