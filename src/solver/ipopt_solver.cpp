@@ -120,8 +120,10 @@ class MembraneNlp final : public Ipopt::TNLP {
         last_finite_(x0_) {
     const auto& p = problem.params();
     using energy::Property;
-    hard_ = {{&problem.global_measure(Property::TotalArea), p.A0}, {&problem.global_measure(Property::Volume), p.V0}};
-    if (o.constrain_delta_a) hard_.push_back({&problem.global_measure(Property::Ddad), p.dA0});
+    for (Property held : held_measures(o)) {
+      const double target = held == Property::TotalArea ? p.A0 : held == Property::Volume ? p.V0 : p.dA0;
+      hard_.push_back({&problem.global_measure(held), target});
+    }
     const auto& terms = problem.model().terms();
     for (std::size_t i = 0; i < terms.size(); ++i) {
       const energy::GlobalTerm* global = terms[i]->global();
@@ -420,6 +422,12 @@ Result solve_once(Problem& problem, const Options& o, Monitor& mon, const SplitH
 }
 
 }  // namespace
+
+std::vector<energy::Property> held_measures(const Options& o) {
+  std::vector<energy::Property> held = {energy::Property::TotalArea, energy::Property::Volume};
+  if (o.constrain_delta_a) held.push_back(energy::Property::Ddad);
+  return held;
+}
 
 Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   const std::vector<double> x0 = problem.x();

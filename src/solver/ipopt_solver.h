@@ -13,4 +13,8 @@ namespace rbc::solver {
 /// (Ipopt 3.11 is not thread-safe).
 Result ipopt(Problem& problem, const Options& o, Monitor& mon);
 
+/// The measures Ipopt holds as constraints: A and V, and ΔA under options.constrain_delta_a (the
+/// stability certificate and the saddle escape of a constrained equilibrium hold the same).
+std::vector<energy::Property> held_measures(const Options& o);
+
 }  // namespace rbc::solver

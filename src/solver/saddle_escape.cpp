@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "solver/ipopt_solver.h"
 #include "solver/problem.h"
 #include "solver/stability.h"
 #include "util/interrupt.h"
@@ -22,9 +23,7 @@ class Held {
  public:
   Held(Problem& problem, const Result& r, const Options& o) : problem_(problem) {
     if (!r.constrained) return;
-    std::vector<energy::Property> held = {energy::Property::TotalArea, energy::Property::Volume};
-    if (o.constrain_delta_a) held.push_back(energy::Property::Ddad);
-    for (energy::Property p : held) {
+    for (energy::Property p : held_measures(o)) {
       const energy::GlobalMeasure& q = problem.global_measure(p);
       measures_.push_back({&q, problem.measure_value(q, r.x)});
     }

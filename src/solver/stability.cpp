@@ -10,6 +10,7 @@
 #include "geometry/totals.h"
 #include "mesh/tangential_relaxation.h"
 #include "solver/hessian_product.h"
+#include "solver/ipopt_solver.h"
 #include "solver/kink_continuation.h"
 #include "solver/lobpcg.h"
 #include "solver/preconditioner.h"
@@ -98,8 +99,7 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   std::vector<energy::Property> held;
   unsigned mask = ~0u;
   if (r.constrained) {
-    held = {energy::Property::TotalArea, energy::Property::Volume};
-    if (o.constrain_delta_a) held.push_back(energy::Property::Ddad);
+    held = held_measures(o);
     const auto& terms = model.terms();
     for (std::size_t i = 0; i < terms.size(); ++i)
       for (energy::Property p : held)
