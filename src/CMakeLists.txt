@@ -125,9 +125,10 @@ target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig:
 # simplicial LDLᵀ without it. SuiteSparse 5 ships no CMake package: found by header and library.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(CHOLMOD_LIBRARY cholmod)
-if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig)  # its allocator hooks (huge pages)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND SUITESPARSECONFIG_LIBRARY)
   target_include_directories(rbc_solver PRIVATE ${CHOLMOD_INCLUDE_DIR})
-  target_link_libraries(rbc_solver PRIVATE ${CHOLMOD_LIBRARY})
+  target_link_libraries(rbc_solver PRIVATE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
   target_compile_definitions(rbc_solver PRIVATE RBC_HAVE_CHOLMOD)
 else()
   message(STATUS "rbcshape: no CHOLMOD (libsuitesparse-dev): sparse factorisations use Eigen's simplicial LDLT")

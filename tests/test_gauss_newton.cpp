@@ -7,11 +7,14 @@
 // closed reference, is checked against ∇δ_j from central differences of its measure instead.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
 #include "solver/block_assembly.h"
+#include "solver/sparse_factor.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
 
@@ -239,4 +242,66 @@ TEST(BlockAssembly, SumsDuplicatesAndKeepsEveryDiagonal) {
   EXPECT_EQ(K.coeff(4, 3), -1.0);
   EXPECT_EQ(K.coeff(3, 4), 0.0);  // upper half: not stored
   EXPECT_EQ(K.coeff(8, 8), 0.5);
+}
+
+namespace {
+
+// Lower triangle of a block-tridiagonal ring of 3×3 blocks with symmetric positive diagonal
+// blocks: SPD for shift > 0 (diagonally dominant), indefinite for a large negative shift.
+Eigen::SparseMatrix<double> block_ring(int vertices, double shift, double seed) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int v = 0; v < vertices; ++v)
+    for (int i = 0; i < 3; ++i) {
+      t.emplace_back(3 * v + i, 3 * v + i, 8 + shift + std::sin(seed * (v + i)));
+      for (int j = 0; j < i; ++j) t.emplace_back(3 * v + i, 3 * v + j, 0.3 * std::cos(seed * (v - j)));
+      const int w = (v + 1) % vertices, lo = std::min(v, w), hi = std::max(v, w);
+      for (int j = 0; j < 3; ++j) t.emplace_back(3 * hi + i, 3 * lo + j, 0.5 * std::sin(seed * (3 * v + i - j)));
+    }
+  Eigen::SparseMatrix<double> K(3 * vertices, 3 * vertices);
+  K.setFromTriplets(t.begin(), t.end());
+  K.makeCompressed();
+  return K;
+}
+
+}  // namespace
+
+// The factorisation, in both storages and ordered on the block graph or the scalar one, solves
+// what a dense Cholesky of the same matrix solves; a refactorisation with new values (the first
+// call's analysis kept) too; an indefinite matrix is refused.
+TEST(SparseFactor, SolvesLikeADenseCholeskyAndRefusesAnIndefiniteMatrix) {
+  const int nv = 40, n = 3 * nv;
+  Eigen::MatrixXd B(n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 3; ++j) B(i, j) = std::cos(0.7 * i + j);
+  for (auto storage : {solver::SparseFactor::Storage::Supernodal, solver::SparseFactor::Storage::Simplicial})
+    for (int block : {1, 3}) {
+      solver::SparseFactor f(storage, block);
+      for (double seed : {0.3, 1.7}) {
+        const Eigen::SparseMatrix<double> K = block_ring(nv, 0.5, seed);
+        ASSERT_TRUE(f.factorize(K));
+        const Eigen::MatrixXd dense = Eigen::MatrixXd(K).selfadjointView<Eigen::Lower>();
+        const Eigen::MatrixXd expected = dense.llt().solve(B);
+        EXPECT_LT((f.solve(B) - expected).norm(), 1e-12 * expected.norm()) << block << " " << seed;
+        const Eigen::VectorXd b = B.col(1), one = f.solve(b);
+        EXPECT_LT((one - expected.col(1)).norm(), 1e-12 * expected.norm());
+      }
+      EXPECT_FALSE(f.factorize(block_ring(nv, -30, 0.3)));
+    }
+}
+
+// A factor of several MB, whose blocks CHOLMOD maps on their own (SparseFactor::use_huge_pages,
+// which the test runner calls): refactorised and solved twice, the residual stays at rounding.
+TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
+  const int nv = 40000, n = 3 * nv;
+  Eigen::MatrixXd B(n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 3; ++j) B(i, j) = std::sin(0.3 * i - j);
+  solver::SparseFactor f(solver::SparseFactor::Storage::Supernodal, 3);
+  for (double seed : {0.3, 1.7}) {
+    const Eigen::SparseMatrix<double> K = block_ring(nv, 0.5, seed);
+    ASSERT_TRUE(f.factorize(K));
+    const Eigen::MatrixXd X = f.solve(B);
+    const Eigen::MatrixXd R = K.selfadjointView<Eigen::Lower>() * X - B;
+    EXPECT_LT(R.norm(), 1e-12 * B.norm()) << seed;
+  }
 }

@@ -52,13 +52,14 @@ Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKin
     : problem_(problem),
       sigma_(sigma),
       kind_(kind),
-      blocks_(problem.mesh().num_vertices()),
-      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal
-                                               : SparseFactor::Storage::Simplicial) {
+      blocks_(kind == PreconditionerKind::Full ? problem.mesh().num_vertices() : 0),
+      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Simplicial,
+              kind == PreconditionerKind::Full ? 3 : 1) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
-  // A hinge gives 10 blocks, a spring 3, a triangle 6: ~17 per edge with the dihedral bending,
-  // more with the vertex bending's 2-ring (the store grows if needed).
-  if (kind_ == PreconditionerKind::Full) blocks_.reserve(24 * static_cast<std::size_t>(problem.mesh().num_edges()));
+  // The pairs the blocks fill: the vertices, the edges and each hinge's two wing vertices (the
+  // vertex bending's 2-ring has more; the entries then grow).
+  if (kind_ == PreconditionerKind::Full)
+    blocks_.reserve(problem.mesh().num_vertices() + 2 * static_cast<std::size_t>(problem.mesh().num_edges()));
 }
 
 bool Preconditioner::rebuild(const std::vector<double>& x) {
@@ -102,8 +103,9 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
     // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K, solved together.
     const int m = n / 3;
     using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-    const Eigen::MatrixXd xyz = factor_.solve(Eigen::MatrixXd(Eigen::Map<const Rows>(v.data(), m, 3)));
-    Eigen::Map<Rows>(out.data(), m, 3) = xyz;
+    xyz_ = Eigen::Map<const Rows>(v.data(), m, 3);
+    factor_.solve(xyz_, solved_);
+    Eigen::Map<Rows>(out.data(), m, 3) = solved_;
   } else {
     Eigen::Map<Eigen::VectorXd>(out.data(), n) =
         factor_.solve(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n)));

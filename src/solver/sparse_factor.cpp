@@ -1,66 +1,290 @@
 #include "solver/sparse_factor.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <vector>
+
 #ifdef RBC_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
+#include <cholmod.h>
+#include <sys/mman.h>
+#endif
+#if defined(_OPENMP)
+#include <omp.h>
 #endif
 
 namespace rbc::solver {
 
-struct SparseFactor::Impl {
 #ifdef RBC_HAVE_CHOLMOD
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-#else
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int> > llt;
+namespace {
+
+// CHOLMOD 3's supernodal factorisation forks a fixed four OpenMP threads for its small assembly
+// loops (a num_threads clause, so OMP_NUM_THREADS does not reach it): on two cores they
+// oversubscribe, and measured with rbc_bench (BM_PreconditionerBuild, full Gauss–Newton) its
+// builds took 80 against 42 ms at 2562 vertices, 437 against 269 ms at 10 242 and 3.47 against
+// 2.81 s at 40 962, with 100 000 context switches a second. Allowing no active parallel level for
+// the call makes every region inside it serial, with no effect on the loops of our own.
+class SerialOpenMp {
+ public:
+#if defined(_OPENMP)
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) {
+    omp_set_max_active_levels(0);
+  }
+  ~SerialOpenMp() {
+    omp_set_max_active_levels(levels_);
+  }
+
+ private:
+  int levels_;
 #endif
-  bool analysed = false;
 };
 
-SparseFactor::SparseFactor([[maybe_unused]] Storage storage) : impl_(std::make_unique<Impl>()) {
-#ifdef RBC_HAVE_CHOLMOD
-  impl_->llt.setMode(storage == Storage::Supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodLDLt);
-#endif
+// CHOLMOD's view of a compressed lower triangle (no copy; CHOLMOD only reads it).
+cholmod_sparse view(const Eigen::SparseMatrix<double>& K) {
+  cholmod_sparse A{};
+  A.nrow = A.ncol = static_cast<std::size_t>(K.rows());
+  A.nzmax = static_cast<std::size_t>(K.nonZeros());
+  A.p = const_cast<int*>(K.outerIndexPtr());
+  A.i = const_cast<int*>(K.innerIndexPtr());
+  A.x = const_cast<double*>(K.valuePtr());
+  A.stype = -1;  // symmetric, lower triangle stored
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
 }
 
-void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
-#ifdef RBC_HAVE_CHOLMOD
-  // METIS nested dissection rather than CHOLMOD's default (AMD, METIS only where AMD fills
-  // badly): on the full Gauss–Newton matrix of the discocyte it gave 1.51 M factor entries
-  // against AMD's 1.87 M at 2562 vertices (analysis 31 + factorisation 135 ms against 13 + 170)
-  // and 39.9 M against 55.4 M at 40 962 (0.63 + 2.74 s against 0.20 + 4.34 s); the solves with
-  // the smaller factor are faster too. A CHOLMOD built without METIS falls back to its default.
-  cholmod_common& c = impl_->llt.cholmod();
-  c.nmethods = 1;
-  c.method[0].ordering = CHOLMOD_METIS;
-  impl_->llt.analyzePattern(K);
-  if (c.status == CHOLMOD_OK && c.selected >= 0) return;
-  c.nmethods = 0;
-  c.status = CHOLMOD_OK;
-#endif
-  impl_->llt.analyzePattern(K);
+cholmod_dense view(const double* x, Eigen::Index rows, Eigen::Index cols) {
+  cholmod_dense B{};
+  B.nrow = B.d = static_cast<std::size_t>(rows);
+  B.ncol = static_cast<std::size_t>(cols);
+  B.nzmax = B.nrow * B.ncol;
+  B.x = const_cast<double*>(x);
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  return B;
 }
+
+// Blocks of 2 MB and more (a level-4 Gauss–Newton factor is 12 MB) are mapped on their own,
+// 2 MB-aligned and advised for transparent huge pages; smaller ones come from malloc. Each block
+// carries a header saying which, and its size, for free and realloc.
+constexpr std::size_t kHugePage = std::size_t{2} << 20, kHeader = 64;
+
+struct Header {
+  std::size_t size;    // the caller's bytes
+  std::size_t mapped;  // bytes mapped from the header on, or 0 for malloc
+};
+
+void* huge_allocate(std::size_t size, bool zero) {
+  if (size + kHeader < kHugePage) {
+    void* p = zero ? std::calloc(1, size + kHeader) : std::malloc(size + kHeader);
+    if (!p) return nullptr;
+    *static_cast<Header*>(p) = Header{size, 0};
+    return static_cast<char*>(p) + kHeader;
+  }
+  const std::size_t mapped = (size + kHeader + kHugePage - 1) / kHugePage * kHugePage;
+  // Map one huge page more and trim both ends to the 2 MB boundary inside.
+  void* raw = mmap(nullptr, mapped + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) return nullptr;
+  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t aligned = (begin + kHugePage - 1) / kHugePage * kHugePage;
+  if (aligned > begin) munmap(raw, aligned - begin);
+  if (aligned + mapped < begin + mapped + kHugePage)
+    munmap(reinterpret_cast<void*>(aligned + mapped), begin + mapped + kHugePage - aligned - mapped);
+  void* p = reinterpret_cast<void*>(aligned);
+  madvise(p, mapped, MADV_HUGEPAGE);  // advice only: without huge pages the block still works
+  *static_cast<Header*>(p) = Header{size, mapped};
+  return static_cast<char*>(p) + kHeader;
+}
+
+Header* header(void* p) {
+  return reinterpret_cast<Header*>(static_cast<char*>(p) - kHeader);
+}
+
+void huge_free(void* p) {
+  if (!p) return;
+  Header* h = header(p);
+  if (h->mapped)
+    munmap(h, h->mapped);
+  else
+    std::free(h);
+}
+
+void* huge_malloc(std::size_t size) {
+  return huge_allocate(size, false);
+}
+
+void* huge_calloc(std::size_t count, std::size_t size) {
+  if (size && count > std::numeric_limits<std::size_t>::max() / size) return nullptr;
+  return huge_allocate(count * size, true);  // fresh mappings are zero already
+}
+
+void* huge_realloc(void* p, std::size_t size) {
+  if (!p) return huge_malloc(size);
+  void* q = huge_malloc(size);
+  if (!q) return nullptr;  // p stays valid, as realloc promises
+  std::memcpy(q, p, std::min(size, header(p)->size));
+  huge_free(p);
+  return q;
+}
+
+}  // namespace
+
+void SparseFactor::use_huge_pages() {
+  SuiteSparse_config.malloc_func = huge_malloc;
+  SuiteSparse_config.calloc_func = huge_calloc;
+  SuiteSparse_config.realloc_func = huge_realloc;
+  SuiteSparse_config.free_func = huge_free;
+}
+
+struct SparseFactor::Impl {
+  cholmod_common c;
+  cholmod_factor* L = nullptr;
+  // cholmod_solve2's solution and workspace, kept from one solve to the next: cholmod_solve
+  // allocates them afresh each time, and at 40 962 vertices the fresh pages of those 3 MB were most
+  // of a 9 ms preconditioner application (first touches cost ~12 µs a page on the benchmark
+  // machine).
+  cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;
+  Impl() {
+    cholmod_start(&c);
+    c.print = 1;  // errors only: a matrix that is not positive definite is the caller's to report
+  }
+  ~Impl() {
+    for (cholmod_dense** d : {&X, &Y, &E})
+      if (*d) cholmod_free_dense(d, &c);
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+  // x = K⁻¹ b for the columns of b (rows × cols, column-major).
+  void solve(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
+    cholmod_dense B = view(b, rows, cols);
+    cholmod_solve2(CHOLMOD_A, L, &B, nullptr, &X, nullptr, &Y, &E, &c);
+    const double* result = static_cast<const double*>(X->x);
+    std::copy(result, result + rows * cols, x);
+  }
+};
+
+SparseFactor::SparseFactor(Storage storage, int block) : impl_(std::make_unique<Impl>()), block_(block) {
+  impl_->c.supernodal = storage == Storage::Supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  impl_->c.final_ll = storage == Storage::Supernodal;  // the simplicial factor stays LDLᵀ
+}
+
 SparseFactor::~SparseFactor() = default;
 
-bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
-  if (!impl_->analysed) analyse(K);
-  impl_->analysed = true;
-  impl_->llt.factorize(K);
-  return impl_->llt.info() == Eigen::Success;
+// METIS nested dissection rather than CHOLMOD's default (AMD, METIS only where AMD fills badly):
+// on the full Gauss–Newton matrix of the discocyte it gave 1.51 M factor entries against AMD's
+// 1.87 M at 2562 vertices and 39.9 M against 55.4 M at 40 962, and the solves with the smaller
+// factor are faster too. Ordered on the graph of the block×block blocks (the vertices), expanded
+// to their rows: the same nested dissection on a graph a third the size and a ninth the edges
+// (docs/stability.md has the measurements). A CHOLMOD built without METIS falls back to its
+// default ordering.
+void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
+  cholmod_common& c = impl_->c;
+  cholmod_sparse A = view(K);
+  const int n = static_cast<int>(K.rows()), b = block_, m = n / b;
+  // The block graph: column j of it has the blocks below the diagonal of scalar column b·j.
+  Eigen::SparseMatrix<double> G(m, m);
+  {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int j = 0; j < m; ++j)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(K, b * j); it; ++it)
+        if (it.row() % b == 0) t.emplace_back(static_cast<int>(it.row()) / b, j, 1.0);
+    G.setFromTriplets(t.begin(), t.end());
+    G.makeCompressed();
+  }
+  cholmod_sparse Gc = view(G);
+  std::vector<int> coarse(m), perm(n);
+  if (cholmod_metis(&Gc, nullptr, 0, 0, coarse.data(), &c)) {
+    for (int v = 0; v < m; ++v)
+      for (int k = 0; k < b; ++k) perm[b * v + k] = b * coarse[v] + k;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    impl_->L = cholmod_analyze_p(&A, perm.data(), nullptr, 0, &c);
+  } else {
+    c.status = CHOLMOD_OK;
+    c.nmethods = 0;
+    impl_->L = cholmod_analyze(&A, &c);
+  }
 }
 
-Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
-  return impl_->llt.solve(b);
+bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
+  if (!impl_->L) analyse(K);
+  if (!impl_->L) return false;
+  cholmod_sparse A = view(K);
+  const SerialOpenMp serial;
+  cholmod_factorize(&A, impl_->L, &impl_->c);
+  const cholmod_factor& L = *impl_->L;
+  if (impl_->c.status != CHOLMOD_OK || L.minor != L.n) return false;
+  if (L.is_super) return true;
+  // An LDLᵀ of an indefinite matrix can exist: refuse it as the LLᵀ would (D is each column's
+  // first entry).
+  const int* p = static_cast<const int*>(L.p);
+  const double* x = static_cast<const double*>(L.x);
+  for (std::size_t j = 0; j < L.n; ++j)
+    if (!(x[p[j]] > 0)) return false;
+  return true;
 }
 
 Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
-  return impl_->llt.solve(b);
+  Eigen::MatrixXd x;
+  solve(b, x);
+  return x;
+}
+
+void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  x.resize(b.rows(), b.cols());
+  impl_->solve(b.data(), x.data(), b.rows(), b.cols());
+}
+
+Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
+  Eigen::VectorXd x(b.rows());
+  impl_->solve(b.data(), x.data(), b.rows(), 1);
+  return x;
 }
 
 const char* SparseFactor::backend() {
-#ifdef RBC_HAVE_CHOLMOD
   return "cholmod (METIS ordering)";
-#else
-  return "eigen simplicial LDLT";
-#endif
 }
+
+#else  // Eigen's simplicial LDLᵀ, AMD ordering
+
+struct SparseFactor::Impl {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  bool analysed = false;
+};
+
+SparseFactor::SparseFactor(Storage, int block) : impl_(std::make_unique<Impl>()), block_(block) {}
+SparseFactor::~SparseFactor() = default;
+
+void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
+  impl_->ldlt.analyzePattern(K);
+  impl_->analysed = true;
+}
+
+bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
+  if (!impl_->analysed) analyse(K);
+  impl_->ldlt.factorize(K);
+  return impl_->ldlt.info() == Eigen::Success;
+}
+
+Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
+  return impl_->ldlt.solve(b);
+}
+Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
+  return impl_->ldlt.solve(b);
+}
+void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  x = impl_->ldlt.solve(b);
+}
+const char* SparseFactor::backend() {
+  return "eigen simplicial LDLT";
+}
+void SparseFactor::use_huge_pages() {}
+
+#endif
 
 }  // namespace rbc::solver

@@ -160,6 +160,15 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   for (Eigen::Index j = 0; j < X0.size(); ++j) X0.data()[j] = normal(rng);
   for (Eigen::Index j = 0; j < X0.cols(); ++j) problem.project(std::span<double>(X0.col(j).data(), n));
   const double scale = std::abs(rayleigh(H, X0.col(0)));
+  // The start: three steps of inverse iteration with T ≈ ∇²L⁻¹ on the random block, which turn
+  // it towards the low end of the spectrum for three block solves and no gradient (the level-4
+  // discocyte: 8 LOBPCG iterations and 60 gradients against 11 and 78 from the random block;
+  // more steps gave no fewer). The scale above is the random block's, a typical eigenvalue.
+  for (int step = 0; step < 3; ++step) {
+    Eigen::MatrixXd W;
+    T(X0, W);
+    X0 = orthonormal_columns(W);
+  }
 
   LobpcgOptions lo;
   lo.max_iterations = so.max_iterations;

@@ -120,6 +120,8 @@ BENCHMARK(BM_PreconditionerBuild)
     ->Args({5, 0})
     ->Args({6, 0})
     ->Args({4, 1})
+    ->Args({5, 1})
+    ->Args({6, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PreconditionerApply)->ArgName("level")->DenseRange(3, 6)->Unit(benchmark::kMicrosecond);
 
