@@ -9,6 +9,7 @@ add_library(rbc_core STATIC
   util/atomic_file.cpp
   util/units.cpp
   util/share_dir.cpp
+  util/threads.cpp
   geometry/geometry.cpp
   geometry/totals.cpp
   geometry/hessians.cpp

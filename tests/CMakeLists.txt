@@ -87,6 +87,7 @@ rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|me
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
 
 # The stability certificate: in run's outputs, recomputed by `rbcshape stability`, a bad folder refused.
+rbc_cli_test(threads "thread choices recorded" "${CMAKE_CURRENT_SOURCE_DIR}/check_threads.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 
 # Short cases of the extremes matrix (tools/studies/extremes), under their own label.

@@ -99,6 +99,9 @@ pid_t launch(const std::string& exe, const std::vector<std::string>& args, const
     ::dup2(::fileno(f), 1), ::dup2(::fileno(f), 2);
   }
   if (!threads.empty()) ::setenv("OMP_NUM_THREADS", threads.c_str(), 1);
+  // Several cases share the cores: an idle OpenMP thread sleeps rather than spins (unless the
+  // user said otherwise).
+  ::setenv("OMP_WAIT_POLICY", "passive", 0);
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));

@@ -2,14 +2,27 @@
 // The only file that sees CLI11; every subcommand lives in src/app.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 #include "app/commands.h"
 #include "solver/sparse_factor.h"
 #include "util/error.h"
+#include "util/threads.h"
 #include "util/version.h"
 
 namespace {
+
+// OpenMP's idle threads sleep rather than spin unless the user says otherwise: a spinning thread
+// takes a core from whatever else starts on the machine during a run. libgomp reads
+// OMP_WAIT_POLICY once, in its own initialiser, so the default is set from .preinit_array, which
+// runs before any shared library's initialisers. Measured at level 5 on a quiet machine with two
+// threads: 1.97 s passive against 1.89 s spinning.
+void passive_openmp_by_default(int, char**, char**) {
+  ::setenv("OMP_WAIT_POLICY", "passive", 0);
+}
+[[gnu::section(".preinit_array"), gnu::used]] void (*const passive_openmp)(int, char**,
+                                                                           char**) = passive_openmp_by_default;
 
 void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) {
   cmd->add_option("scene", a.scene, "scene file (TOML); omitted: the built-in defaults (rbcshape config --defaults)");
@@ -23,6 +36,7 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 int main(int argc, char** argv) {
   using namespace rbc::app;
   rbc::solver::SparseFactor::use_huge_pages();  // before any factorisation exists
+  rbc::threads::choose();                       // before any mesh's loops are set up
   CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
   app.set_version_flag("--version", rbc::version());
   app.require_subcommand(1);

@@ -15,6 +15,7 @@
 #include "mesh/mesh_quality.h"
 #include "util/atomic_file.h"
 #include "util/share_dir.h"
+#include "util/threads.h"
 #include "util/version.h"
 
 namespace rbc::io {
@@ -155,6 +156,7 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
                         {"factorizations", r.factorizations},
                         {"line_search_restarts", r.line_search_restarts},
                         {"wall_time_s", r.wall_time},
+                        {"threads", {{"count", threads::chosen().threads}, {"reason", threads::chosen().reason}}},
                         {"residuals",
                          {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
                           {"gtol", s.solver.gtol},
