@@ -26,6 +26,11 @@ add_executable(rbc_tests
   test_stability.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND SUITESPARSECONFIG_LIBRARY)  # the allocator's test
+  target_include_directories(rbc_tests PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(rbc_tests PRIVATE ${SUITESPARSECONFIG_LIBRARY})
+  target_compile_definitions(rbc_tests PRIVATE RBC_HAVE_CHOLMOD)
+endif()
 option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zero, overflow)" OFF)
 if(RBC_TRAP_FP)
   target_compile_definitions(rbc_tests PRIVATE RBC_TRAP_FP)

@@ -9,7 +9,12 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
 
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
@@ -17,6 +22,10 @@
 #include "solver/sparse_factor.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
+
+#ifdef RBC_HAVE_CHOLMOD
+#include <SuiteSparse_config.h>
+#endif
 
 using namespace rbc;
 
@@ -289,8 +298,8 @@ TEST(SparseFactor, SolvesLikeADenseCholeskyAndRefusesAnIndefiniteMatrix) {
     }
 }
 
-// A factor of several MB, whose blocks CHOLMOD maps on their own (SparseFactor::use_huge_pages,
-// which the test runner calls): refactorised and solved twice, the residual stays at rounding.
+// A factor of several MB, whose blocks CHOLMOD maps on their own (solver/cholmod_allocator.h):
+// refactorised and solved twice, the residual stays at rounding.
 TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
   const int nv = 40000, n = 3 * nv;
   Eigen::MatrixXd B(n, 3);
@@ -305,3 +314,38 @@ TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
     EXPECT_LT(R.norm(), 1e-12 * B.norm()) << seed;
   }
 }
+
+#ifdef RBC_HAVE_CHOLMOD
+// The allocator SparseFactor gives SuiteSparse: large blocks keep their contents through realloc
+// in both directions, and blocks that malloc made before (or beside) it are freed and grown
+// safely.
+TEST(CholmodAllocator, KeepsContentsAndTakesBlocksItDidNotMake) {
+  solver::SparseFactor f;  // installs it
+  SuiteSparse_config_struct& c = SuiteSparse_config;
+  ASSERT_NE(c.malloc_func, std::malloc);
+  const std::size_t big = std::size_t{3} << 20;
+  auto* p = static_cast<unsigned char*>(c.malloc_func(big));
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % (std::size_t{2} << 20), 0u);  // a huge-page boundary
+  for (std::size_t i = 0; i < big; ++i) p[i] = static_cast<unsigned char>(i * 7);
+  p = static_cast<unsigned char*>(c.realloc_func(p, 2 * big));
+  ASSERT_NE(p, nullptr);
+  for (std::size_t i = 0; i < big; i += 4099) ASSERT_EQ(p[i], static_cast<unsigned char>(i * 7)) << i;
+  p = static_cast<unsigned char*>(c.realloc_func(p, 1000));  // down to a malloc block
+  ASSERT_NE(p, nullptr);
+  for (std::size_t i = 0; i < 1000; ++i) ASSERT_EQ(p[i], static_cast<unsigned char>(i * 7)) << i;
+  c.free_func(p);
+  auto* zero = static_cast<unsigned char*>(c.calloc_func(big, 1));
+  ASSERT_NE(zero, nullptr);
+  EXPECT_EQ(*std::max_element(zero, zero + big), 0);
+  c.free_func(zero);
+  auto* foreign = static_cast<unsigned char*>(std::malloc(5000));
+  std::memset(foreign, 42, 5000);
+  foreign = static_cast<unsigned char*>(c.realloc_func(foreign, big));
+  ASSERT_NE(foreign, nullptr);
+  EXPECT_EQ(foreign[4999], 42);
+  c.free_func(foreign);
+  c.free_func(std::malloc(64));
+  EXPECT_EQ(c.calloc_func(std::numeric_limits<std::size_t>::max() / 2, 4), nullptr);  // overflow refused
+}
+#endif

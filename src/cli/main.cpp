@@ -6,7 +6,6 @@
 #include <map>
 
 #include "app/commands.h"
-#include "solver/sparse_factor.h"
 #include "util/error.h"
 #include "util/threads.h"
 #include "util/version.h"
@@ -35,8 +34,7 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 
 int main(int argc, char** argv) {
   using namespace rbc::app;
-  rbc::solver::SparseFactor::use_huge_pages();  // before any factorisation exists
-  rbc::threads::choose();                       // before any mesh's loops are set up
+  rbc::threads::choose();  // before any mesh's loops are set up
   CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
   app.set_version_flag("--version", rbc::version());
   app.require_subcommand(1);

@@ -1,15 +1,12 @@
 #include "solver/sparse_factor.h"
 
 #include <algorithm>
-#include <cstdint>
-#include <cstdlib>
-#include <cstring>
-#include <limits>
 #include <vector>
 
 #ifdef RBC_HAVE_CHOLMOD
 #include <cholmod.h>
-#include <sys/mman.h>
+
+#include "solver/cholmod_allocator.h"
 #endif
 #if defined(_OPENMP)
 #include <omp.h>
@@ -69,77 +66,7 @@ cholmod_dense view(const double* x, Eigen::Index rows, Eigen::Index cols) {
   return B;
 }
 
-// Blocks of 2 MB and more (a level-4 Gauss–Newton factor is 12 MB) are mapped on their own,
-// 2 MB-aligned and advised for transparent huge pages; smaller ones come from malloc. Each block
-// carries a header saying which, and its size, for free and realloc.
-constexpr std::size_t kHugePage = std::size_t{2} << 20, kHeader = 64;
-
-struct Header {
-  std::size_t size;    // the caller's bytes
-  std::size_t mapped;  // bytes mapped from the header on, or 0 for malloc
-};
-
-void* huge_allocate(std::size_t size, bool zero) {
-  if (size + kHeader < kHugePage) {
-    void* p = zero ? std::calloc(1, size + kHeader) : std::malloc(size + kHeader);
-    if (!p) return nullptr;
-    *static_cast<Header*>(p) = Header{size, 0};
-    return static_cast<char*>(p) + kHeader;
-  }
-  const std::size_t mapped = (size + kHeader + kHugePage - 1) / kHugePage * kHugePage;
-  // Map one huge page more and trim both ends to the 2 MB boundary inside.
-  void* raw = mmap(nullptr, mapped + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED) return nullptr;
-  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
-  const std::uintptr_t aligned = (begin + kHugePage - 1) / kHugePage * kHugePage;
-  if (aligned > begin) munmap(raw, aligned - begin);
-  if (aligned + mapped < begin + mapped + kHugePage)
-    munmap(reinterpret_cast<void*>(aligned + mapped), begin + mapped + kHugePage - aligned - mapped);
-  void* p = reinterpret_cast<void*>(aligned);
-  madvise(p, mapped, MADV_HUGEPAGE);  // advice only: without huge pages the block still works
-  *static_cast<Header*>(p) = Header{size, mapped};
-  return static_cast<char*>(p) + kHeader;
-}
-
-Header* header(void* p) {
-  return reinterpret_cast<Header*>(static_cast<char*>(p) - kHeader);
-}
-
-void huge_free(void* p) {
-  if (!p) return;
-  Header* h = header(p);
-  if (h->mapped)
-    munmap(h, h->mapped);
-  else
-    std::free(h);
-}
-
-void* huge_malloc(std::size_t size) {
-  return huge_allocate(size, false);
-}
-
-void* huge_calloc(std::size_t count, std::size_t size) {
-  if (size && count > std::numeric_limits<std::size_t>::max() / size) return nullptr;
-  return huge_allocate(count * size, true);  // fresh mappings are zero already
-}
-
-void* huge_realloc(void* p, std::size_t size) {
-  if (!p) return huge_malloc(size);
-  void* q = huge_malloc(size);
-  if (!q) return nullptr;  // p stays valid, as realloc promises
-  std::memcpy(q, p, std::min(size, header(p)->size));
-  huge_free(p);
-  return q;
-}
-
 }  // namespace
-
-void SparseFactor::use_huge_pages() {
-  SuiteSparse_config.malloc_func = huge_malloc;
-  SuiteSparse_config.calloc_func = huge_calloc;
-  SuiteSparse_config.realloc_func = huge_realloc;
-  SuiteSparse_config.free_func = huge_free;
-}
 
 struct SparseFactor::Impl {
   cholmod_common c;
@@ -150,6 +77,7 @@ struct SparseFactor::Impl {
   // machine).
   cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;
   Impl() {
+    use_huge_pages_for_cholmod();
     cholmod_start(&c);
     c.print = 1;  // errors only: a matrix that is not positive definite is the caller's to report
   }

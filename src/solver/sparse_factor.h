@@ -28,13 +28,6 @@ class SparseFactor {
   void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
   /// "cholmod supernodal" or "eigen simplicial LDLT".
   static const char* backend();
-  /// From now on CHOLMOD maps its blocks of 2 MB and more with transparent huge pages (madvise).
-  /// A factor's first touch of its fresh memory then costs a fault per 2 MB instead of per 4 kB:
-  /// on the benchmark machine a fault costs ~12 µs, and the level-4 stability certificate's
-  /// factorisation touched 20 MB of fresh memory (docs/stability.md). Process-wide (SuiteSparse's
-  /// allocator hooks): call it before any CHOLMOD object exists, as the command-line tool does
-  /// first thing; a program that keeps CHOLMOD objects of its own should not call it.
-  static void use_huge_pages();
 
  private:
   void analyse(const Eigen::SparseMatrix<double>& K);
