@@ -70,7 +70,7 @@ rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 # The stretch: a level-3 discocyte pulled with 50 pN converges and reports both diameters.
-rbc_cli_test(run_stretched "load: F = 50 pN on 13 \\+ 13 patch vertices; D_A = 1[0-9]\\.[0-9]+ µm, D_T = [4-7]\\.[0-9]+ µm" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|load.force=\"50 pN\"|--out|${CMAKE_CURRENT_BINARY_DIR}/stretched")
+rbc_cli_test(run_stretched "load: F = 50 pN on 13 \\+ 13 patch vertices; D_A = 1[0-9]\\.[0-9]+ µm, D_T = [4-7]\\.[0-9]+ µm.*time: prepare [0-9.]+ s, solve [0-9.]+ s, certificate [0-9.]+ s, write [0-9.]+ s" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|load.force=\"50 pN\"|--out|${CMAKE_CURRENT_BINARY_DIR}/stretched")
 # The DIAD kink (ks = 6000, level 3: the extremes matrix's first stalled case): converged by the
 # subgradient rule after the corner continuation; with the continuation off, stalled (exit 3).
 rbc_cli_test(run_kink "lbfgs: converged \\(gradient\\).*stopped at the \\|θ\\| kink \\(stalled after [0-9]+ evaluations, [0-9]+ hinges at θ = 0\\); corner smoothing" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|moduli.ks=6000|--out|${CMAKE_CURRENT_BINARY_DIR}/kink")

@@ -61,7 +61,12 @@ struct Execution {
   PreparedScene p;
   solver::Result result;
   std::string earlier_history;  // --resume: the rows the interrupted run had written
+  double prepare_time = 0;      // s: the config read, the meshes built and checked, the model set up
 };
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 // The keys a resumed run may change: how long it may go on and how often it saves.
 bool resumable_override(const std::string& kv) {
@@ -88,6 +93,7 @@ std::string history_rows(const std::string& path) {
 
 // Solves the scene of `a` (or, with --resume, the run in a.resume) and checkpoints into `dir`.
 Execution execute(const RunArgs& a, const std::string& method, const std::string& dir) {
+  const auto start = std::chrono::steady_clock::now();
   Execution ex;
   SceneArgs scene_args = a.scene;
   if (!a.resume.empty()) {
@@ -125,13 +131,15 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   install_interrupt_handlers();
   ProgressLine progress(a.quiet, a.verbose);
   hooks.progress = std::ref(progress);
+  ex.prepare_time = seconds_since(start);
   ex.result = solver::solve(*ex.p.model, ex.p.meshes->start, o, hooks);
   adopt_result_mesh(ex.p, ex.result);
   certify_after_flips(*ex.p.model, ex.p.scene, ex.result);
   return ex;
 }
 
-void print_outcome(const solver::Result& r, const std::string& dir, const nlohmann::json& summary) {
+void print_outcome(const Execution& ex, double write_time, const std::string& dir, const nlohmann::json& summary) {
+  const solver::Result& r = ex.result;
   std::fprintf(stderr, "%s: %s (%s) after %ld iterations, %ld evaluations, %.2f s; |g|∞ = %.3e ε/µm%s%s\n",
                std::string(solver::method_name(r.method)).c_str(), r.converged ? "converged" : "NOT CONVERGED",
                r.stop_reason.c_str(), r.iterations, r.evaluations, r.wall_time, r.gnorm_inf,
@@ -161,6 +169,9 @@ void print_outcome(const solver::Result& r, const std::string& dir, const nlohma
       std::fprintf(stderr, "escape from a saddle (λ = %.4g ε/µm²): E %.10g → %.10g ε, step %.3g µm, %ld evaluations\n",
                    e.eigenvalue, e.energy_before, e.energy_after, e.step, e.evaluations);
   }
+  // Where the process's time went, so that the part outside the solver stays in view (README, speed).
+  std::fprintf(stderr, "time: prepare %.3f s, solve %.3f s, certificate %.3f s, write %.3f s\n", ex.prepare_time,
+               r.wall_time, r.stability.computed ? r.stability.wall_time : 0.0, write_time);
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }
 
@@ -170,8 +181,9 @@ int run(const RunArgs& a) {
   std::string dir = a.resume;
   if (dir.empty()) dir = io::run_folder(load(a.scene), a.out);
   Execution ex = execute(a, a.solver, dir);
+  const auto written = std::chrono::steady_clock::now();
   const nlohmann::json summary = io::write_run(dir, ex.p.scene, *ex.p.model, ex.result, a.plot, ex.earlier_history);
-  if (!a.quiet) print_outcome(ex.result, dir, summary);
+  if (!a.quiet) print_outcome(ex, seconds_since(written), dir, summary);
   return run_exit_code(ex.result);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -270,10 +271,12 @@ Surface read_ply(const std::string& path, std::istream& in) {
   return finish(path, nv, std::move(faces), std::move(x));
 }
 
+// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g", and
+// writing the level-4 final.vtp took 23 ms of the run's 0.12 s outside the solver with snprintf.
 std::string fmt_double(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  const auto end = std::to_chars(b, b + sizeof b, v).ptr;
+  return std::string(b, end);
 }
 
 }  // namespace
