@@ -272,7 +272,7 @@ Surface read_ply(const std::string& path, std::istream& in) {
 }
 
 // The shortest text that reads back as the same double (std::to_chars): exact like "%.17g", and
-// writing the level-4 final.vtp took 23 ms of the run's 0.12 s outside the solver with snprintf.
+// the level-4 final.vtp took ~10 ms against ~18 ms with snprintf (perf).
 std::string fmt_double(double v) {
   char b[32];
   const auto end = std::to_chars(b, b + sizeof b, v).ptr;
