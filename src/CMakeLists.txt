@@ -51,7 +51,7 @@ target_link_libraries(rbc_config PUBLIC rbc_core rbc_cgal PRIVATE tomlplusplus::
 
 # Subcommands (no CLI library here) and the executable (the only CLI11 user).
 add_library(rbc_app STATIC app/coefficients.cpp app/energy_report.cpp app/check_gradient.cpp app/mesh_tool.cpp
-            app/run.cpp app/prepared_scene.cpp io/run_folder.cpp io/checkpoint_file.cpp app/classify.cpp app/stability_command.cpp)
+            app/run.cpp app/prepared_scene.cpp app/multilevel.cpp io/run_folder.cpp io/checkpoint_file.cpp app/classify.cpp app/stability_command.cpp)
 target_compile_definitions(rbc_app PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(rbc_app PUBLIC rbc_config rbc_solver nlohmann_json::nlohmann_json PRIVATE rbc_warnings)
 

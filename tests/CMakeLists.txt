@@ -20,6 +20,7 @@ add_executable(rbc_tests
   test_gauss_newton.cpp
   test_load.cpp
   test_sweep_plan.cpp
+  test_multilevel.cpp
   test_kink.cpp
   test_fluid.cpp
   test_contact.cpp
@@ -92,6 +93,8 @@ rbc_cli_refuses(degenerate_mesh "degenerate.off.*degenerate triangle" "${RBC}|me
 rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discocyte.toml;--mesh|${D}/open.off")
 
 # The stability certificate: in run's outputs, recomputed by `rbcshape stability`, a bad folder refused.
+rbc_cli_test(run_multilevel "multilevel: level 3 \\(642 vertices\\) converged in [0-9]+ evaluations.*lbfgs: converged \\(gradient\\)" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=4|--set|solver.multilevel=true|--set|solver.stability=\"off\"|--out|${CMAKE_CURRENT_BINARY_DIR}/multilevel")
+rbc_cli_refuses(run_multilevel_cup "solver.multilevel needs a mesh generated on the icosphere" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|start.shape=\"cup\"|--set|solver.multilevel=true|--out|${CMAKE_CURRENT_BINARY_DIR}/multilevel_cup")
 rbc_cli_test(threads "thread choices recorded" "${CMAKE_CURRENT_SOURCE_DIR}/check_threads.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 

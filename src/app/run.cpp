@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 
+#include "app/multilevel.h"
 #include "app/prepared_scene.h"
 #include "app/scene_input.h"
 #include "io/checkpoint_file.h"
@@ -62,7 +63,25 @@ struct Execution {
   solver::Result result;
   std::string earlier_history;  // --resume: the rows the interrupted run had written
   double prepare_time = 0;      // s: the config read, the meshes built and checked, the model set up
+  CoarseToFine multilevel;      // solver.multilevel: the coarser solves before this one
 };
+
+// summary.json's account of the coarse-to-fine solves (none: null).
+nlohmann::json multilevel_json(const CoarseToFine& m) {
+  nlohmann::json stages = nlohmann::json::array();
+  long evaluations = 0;
+  double wall = 0;
+  for (const CoarseStage& c : m.stages) {
+    stages.push_back(
+        {{"level", c.level}, {"evaluations", c.evaluations}, {"wall_time_s", c.wall_time}, {"converged", c.converged}});
+    evaluations += c.evaluations, wall += c.wall_time;
+  }
+  return {{"stages", stages},
+          {"prolonged_start", !m.start.empty()},
+          {"note", m.note},
+          {"coarse_evaluations", evaluations},
+          {"coarse_wall_time_s", wall}};
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -113,6 +132,11 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   if (scene.solver.stability == solver::StabilityMode::Auto) scene.solver.stability = solver::StabilityMode::On;
   ex.p = prepare_scene(std::move(scene), a.scene.mesh);
   const solver::Options& o = ex.p.scene.solver;
+  if (o.multilevel && a.resume.empty()) {
+    install_interrupt_handlers();
+    ex.multilevel = coarse_to_fine(ex.p, a.scene.mesh, a.quiet);
+    if (!ex.multilevel.start.empty()) ex.p.meshes->start = ex.multilevel.start;
+  }
   solver::Hooks hooks;
   const int vertices = ex.p.meshes->reference.mesh.num_vertices();
   solver::Checkpoint resumed;
@@ -182,7 +206,10 @@ int run(const RunArgs& a) {
   if (dir.empty()) dir = io::run_folder(load(a.scene), a.out);
   Execution ex = execute(a, a.solver, dir);
   const auto written = std::chrono::steady_clock::now();
-  const nlohmann::json summary = io::write_run(dir, ex.p.scene, *ex.p.model, ex.result, a.plot, ex.earlier_history);
+  nlohmann::json extra;
+  if (ex.p.scene.solver.multilevel) extra["multilevel"] = multilevel_json(ex.multilevel);
+  const nlohmann::json summary =
+      io::write_run(dir, ex.p.scene, *ex.p.model, ex.result, a.plot, ex.earlier_history, extra);
   if (!a.quiet) print_outcome(ex, seconds_since(written), dir, summary);
   return run_exit_code(ex.result);
 }

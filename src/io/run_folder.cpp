@@ -259,7 +259,7 @@ nlohmann::json read_summary(const std::string& run_dir) {
 }
 
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
-                         bool plot, const std::string& earlier_history) {
+                         bool plot, const std::string& earlier_history, const nlohmann::json& extra) {
   fs::create_directories(dir);
   const fs::path d(dir);
   write_file_atomic((d / "config.toml").string(), config::to_toml(s, false));
@@ -298,6 +298,7 @@ nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy:
   mesh::write_vtp((d / "final.vtp").string(), model.mesh(), r.x, point, {{"area", 1, areas}});
 
   nlohmann::json summary = summary_json(s, model, r);
+  if (extra.is_object()) summary.update(extra);  // what the caller adds (run: the coarse-to-fine solves)
   if (plot) {
     // The picture is a convenience: a missing matplotlib must not fail a converged run.
     const std::string script = share_file("plot_shape.py");

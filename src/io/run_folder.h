@@ -36,6 +36,6 @@ nlohmann::json shape_json(const analysis::ShapeClass& c);
 /// Writes every output file of the run into `dir` (created if needed). Returns the summary.
 /// earlier_history: rows of a run this one resumed, kept ahead of its own in history.csv.
 nlohmann::json write_run(const std::string& dir, const config::Scene& s, energy::Model& model, const solver::Result& r,
-                         bool plot, const std::string& earlier_history = "");
+                         bool plot, const std::string& earlier_history = "", const nlohmann::json& extra = {});
 
 }  // namespace rbc::io

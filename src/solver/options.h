@@ -42,6 +42,7 @@ struct Options {
   StabilityMode stability = StabilityMode::Auto;
   int stability_modes = 2;     // k lowest eigenvalues
   bool escape_saddles = true;  // step off a certified saddle along its softest mode and minimise again
+  bool multilevel = false;  // `rbcshape run`: solve at icosphere level 3 first, then each level up (app/multilevel.h)
   double min_angle_floor = 0;  // lbfgs: stop ("mesh_quality") below this angle, degrees (set by the solver only)
   double dt = 2e-3, mass = 1, damping = 49.14, t_max = 1000;  // verlet (τ, m, m/τ, τ)
 
@@ -129,6 +130,10 @@ void describe_options(Visitor& v) {
             "when the certificate finds a saddle: step along its softest mode (both ways, the step by a line search "
             "on the energy), minimise again, keep the lower state; repeat until a minimum (at most 5 times)",
             &Options::escape_saddles);
+  v.boolean("solver.multilevel",
+            "coarse-to-fine: solve the scene at icosphere level 3 first, prolong each solution to the next level by "
+            "midpoint subdivision and solve there, up to mesh.level (generated icosphere meshes only)",
+            &Options::multilevel);
   v.real("dynamics.dt", "verlet time step", Dim::Time, &Options::dt, 0, big, true);
   v.real("dynamics.mass", "verlet particle mass", Dim::Mass, &Options::mass, 0, big, true);
   v.real("dynamics.damping", "verlet drag coefficient μ (docs/model.md §7)", Dim::Damping, &Options::damping, 0, big);
