@@ -15,6 +15,7 @@
 #include "io/run_folder.h"
 #include "python/conversions.h"
 #include "util/error.h"
+#include "util/threads.h"
 #include "util/version.h"
 
 namespace rbc::python {
@@ -165,6 +166,7 @@ PYBIND11_MODULE(rbcshape, m) {
       "rbcshape: equilibrium shapes of red blood cells (Tan's nonlinear ADE model). Units: length µm, "
       "energy ε = 4.142e-21 J, gradient ε/µm.";
   m.attr("__version__") = rbc::version();
+  rbc::threads::choose();  // as the command-line tool does: from the environment and the load at import
   // Bad input (a config key, a file, a value) carries the command line's "file:line: key: what".
   py::register_exception<rbc::InputError>(m, "InputError", PyExc_ValueError);
 
