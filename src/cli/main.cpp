@@ -16,7 +16,7 @@ namespace {
 // takes a core from whatever else starts on the machine during a run. libgomp reads
 // OMP_WAIT_POLICY once, in its own initialiser, so the default is set from .preinit_array, which
 // runs before any shared library's initialisers. Measured at level 5 on a quiet machine with two
-// threads: 1.97 s passive against 1.89 s spinning.
+// threads: 1.97 s passive against 1.90 s spinning (medians of three).
 void passive_openmp_by_default(int, char**, char**) {
   ::setenv("OMP_WAIT_POLICY", "passive", 0);
 }
