@@ -211,7 +211,6 @@ void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
 const char* SparseFactor::backend() {
   return "eigen simplicial LDLT";
 }
-void SparseFactor::use_huge_pages() {}
 
 #endif
 

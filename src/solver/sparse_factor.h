@@ -26,7 +26,7 @@ class SparseFactor {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
   /// The same into x (resized only when its shape differs: no allocation in a loop).
   void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
-  /// "cholmod supernodal" or "eigen simplicial LDLT".
+  /// "cholmod (METIS ordering)" or "eigen simplicial LDLT".
   static const char* backend();
 
  private:
