@@ -13,12 +13,6 @@ namespace {
 // observables within a few per cent of level 4's) and a solve costs ~0.1 s.
 constexpr int kCoarsest = 3;
 
-bool feasible(const PreparedScene& p, const std::vector<double>& x) {
-  const mesh::Surface& ref = p.meshes->reference;
-  energy::Model pure(ref.mesh, ref.x, p.scene.model, false);
-  return pure.evaluate(x).feasible;
-}
-
 }  // namespace
 
 std::vector<double> prolong(const mesh::TriMesh& fine, int coarse_vertices, std::span<const double> x) {
@@ -68,7 +62,7 @@ CoarseToFine coarse_to_fine(const PreparedScene& fine, const std::string& mesh_o
     PreparedScene p = prepare_scene(c);
     if (!x.empty()) {
       std::vector<double> start = prolong(p.meshes->reference.mesh, coarse_vertices, x);
-      if (!feasible(p, start)) {
+      if (!pure_evaluation(p, start).feasible) {
         out.note = "the prolonged level-" + std::to_string(level - 1) + " shape is outside a limit at level " +
                    std::to_string(level) + "; that level started from the scene's start";
       } else {
@@ -77,6 +71,8 @@ CoarseToFine coarse_to_fine(const PreparedScene& fine, const std::string& mesh_o
     }
     const solver::Result r = solver::solve(*p.model, p.meshes->start, c.solver);
     out.stages.push_back({level, r.evaluations, r.wall_time, r.converged});
+    out.evaluations += r.evaluations;
+    out.wall_time += r.wall_time;
     if (!quiet)
       std::fprintf(stderr, "multilevel: level %d (%d vertices) %s in %ld evaluations, %.2f s\n", level,
                    p.model->mesh().num_vertices(), r.converged ? "converged" : "NOT converged", r.evaluations,
@@ -92,7 +88,7 @@ CoarseToFine coarse_to_fine(const PreparedScene& fine, const std::string& mesh_o
   }
   if (x.empty()) return out;  // the scene is at the coarsest level already
   std::vector<double> start = prolong(fine.meshes->reference.mesh, coarse_vertices, x);
-  if (!feasible(fine, start)) {
+  if (!pure_evaluation(fine, start).feasible) {
     out.note = "the prolonged shape is outside a limit at the scene's level; it starts from its own start";
     return out;
   }

@@ -23,6 +23,8 @@ struct CoarseStage {
 
 struct CoarseToFine {
   std::vector<CoarseStage> stages;
+  long evaluations = 0;       // over the stages
+  double wall_time = 0;       // s, over the stages
   std::vector<double> start;  // the prolonged start at the scene's level (empty: the direct start stays)
   std::string note;           // why the direct start stayed, when it did
 };

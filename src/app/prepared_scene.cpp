@@ -5,6 +5,12 @@
 
 namespace rbc::app {
 
+energy::Evaluation pure_evaluation(const PreparedScene& p, const std::vector<double>& x) {
+  const mesh::Surface& ref = p.meshes->reference;
+  energy::Model pure(ref.mesh, ref.x, p.scene.model, false);
+  return pure.evaluate(x);
+}
+
 PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_override) {
   PreparedScene p;
   p.scene = std::move(scene);
@@ -12,8 +18,7 @@ PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_overrid
   const auto& ref = p.meshes->reference;
   // A start outside a barrier limit is refused: the pure laws must be finite there.
   {
-    energy::Model pure(ref.mesh, ref.x, p.scene.model, false);
-    const energy::Evaluation e = pure.evaluate(p.meshes->start);
+    const energy::Evaluation e = pure_evaluation(p, p.meshes->start);
     if (!e.feasible)
       throw InputError(p.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term + "'" +
                        (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +

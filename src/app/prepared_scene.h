@@ -21,6 +21,10 @@ struct PreparedScene {
 /// Throws InputError naming the scene file when the start lies outside a barrier limit.
 PreparedScene prepare_scene(config::Scene scene, const std::string& mesh_override = "");
 
+/// The pure laws (no continuation past the limits) at x on the scene's reference: `feasible` only
+/// inside every barrier limit, with the violation named otherwise. Needs p.meshes, not p.model.
+energy::Evaluation pure_evaluation(const PreparedScene& p, const std::vector<double>& x);
+
 /// After a regularised fluid run that flipped edges (solver::Result::faces non-empty): the
 /// scene's mesh becomes that connectivity and the model is rebuilt on it, so that everything
 /// written afterwards describes the mesh the result lives on.

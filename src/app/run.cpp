@@ -69,18 +69,14 @@ struct Execution {
 // summary.json's account of the coarse-to-fine solves (none: null).
 nlohmann::json multilevel_json(const CoarseToFine& m) {
   nlohmann::json stages = nlohmann::json::array();
-  long evaluations = 0;
-  double wall = 0;
-  for (const CoarseStage& c : m.stages) {
+  for (const CoarseStage& c : m.stages)
     stages.push_back(
         {{"level", c.level}, {"evaluations", c.evaluations}, {"wall_time_s", c.wall_time}, {"converged", c.converged}});
-    evaluations += c.evaluations, wall += c.wall_time;
-  }
   return {{"stages", stages},
           {"prolonged_start", !m.start.empty()},
           {"note", m.note},
-          {"coarse_evaluations", evaluations},
-          {"coarse_wall_time_s", wall}};
+          {"coarse_evaluations", m.evaluations},
+          {"coarse_wall_time_s", m.wall_time}};
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -132,8 +128,8 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   if (scene.solver.stability == solver::StabilityMode::Auto) scene.solver.stability = solver::StabilityMode::On;
   ex.p = prepare_scene(std::move(scene), a.scene.mesh);
   const solver::Options& o = ex.p.scene.solver;
+  install_interrupt_handlers();
   if (o.multilevel && a.resume.empty()) {
-    install_interrupt_handlers();
     ex.multilevel = coarse_to_fine(ex.p, a.scene.mesh, a.quiet);
     if (!ex.multilevel.start.empty()) ex.p.meshes->start = ex.multilevel.start;
   }
@@ -152,7 +148,6 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   hooks.checkpoint = [path = dir + "/checkpoint.bin", vertices](const solver::Checkpoint& c) {
     io::write_checkpoint(path, c, vertices);
   };
-  install_interrupt_handlers();
   ProgressLine progress(a.quiet, a.verbose);
   hooks.progress = std::ref(progress);
   ex.prepare_time = seconds_since(start);
@@ -194,8 +189,11 @@ void print_outcome(const Execution& ex, double write_time, const std::string& di
                    e.eigenvalue, e.energy_before, e.energy_after, e.step, e.evaluations);
   }
   // Where the process's time went, so that the part outside the solver stays in view (README, speed).
-  std::fprintf(stderr, "time: prepare %.3f s, solve %.3f s, certificate %.3f s, write %.3f s\n", ex.prepare_time,
-               r.wall_time, r.stability.computed ? r.stability.wall_time : 0.0, write_time);
+  char coarse[48] = "";  // solver.multilevel: the coarse solves are part of the preparation
+  if (!ex.multilevel.stages.empty())
+    std::snprintf(coarse, sizeof coarse, " (coarse levels %.3f s)", ex.multilevel.wall_time);
+  std::fprintf(stderr, "time: prepare %.3f s%s, solve %.3f s, certificate %.3f s, write %.3f s\n", ex.prepare_time,
+               coarse, r.wall_time, r.stability.computed ? r.stability.wall_time : 0.0, write_time);
   std::fprintf(stderr, "results in %s (summary.json, final.ply, final.vtp, history.csv, shape.png)\n", dir.c_str());
 }
 

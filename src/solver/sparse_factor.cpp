@@ -196,7 +196,8 @@ void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
 bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
   if (!impl_->analysed) analyse(K);
   impl_->ldlt.factorize(K);
-  return impl_->ldlt.info() == Eigen::Success;
+  // As with CHOLMOD's LDLᵀ above: an indefinite matrix is refused, not factorised.
+  return impl_->ldlt.info() == Eigen::Success && impl_->ldlt.vectorD().minCoeff() > 0;
 }
 
 Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
