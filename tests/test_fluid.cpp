@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "analysis/shape_measures.h"
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
 #include "mesh/equiangulation.h"
@@ -230,6 +231,91 @@ TEST(NormalFrame, GradientAndStepsAreTheNormalComponents) {
   std::vector<double> d = full;
   problem.project(d);
   EXPECT_EQ(d, g);
+}
+
+// The rigid motions as a normal frame makes them (n_v (n_v·r(x_v)) per vertex) are held: six on a
+// triaxial shape, five on a spheroid (its rotation about the axis of symmetry is tangential), and
+// project() leaves nothing of a vector along them or across the normals.
+TEST(NormalFrame, HeldRigidModesAreOrthonormalNormalFieldsThatProjectRemoves) {
+  for (const double axis : {1.0, 1.3}) {  // the oblate spheroid, then stretched along x: triaxial
+    const test::PerturbedSfs m(2, 1e-4);
+    std::vector<double> x = m.x;
+    for (std::size_t i = 0; i < x.size(); i += 3) x[i] *= axis;
+    energy::Model model(m.sfs.mesh, x, vertex_bending(), true);
+    solver::Problem problem(model, x);
+    const std::vector<double> n = mesh::vertex_normals(m.sfs.mesh, x);
+    problem.set_normal_frame(n);
+    problem.hold_rigid_modes(x);
+    const auto& q = problem.held_modes();
+    ASSERT_EQ(q.size(), axis == 1.0 ? 5u : 6u);
+    for (std::size_t a = 0; a < q.size(); ++a) {
+      for (std::size_t i = 0; i < x.size(); i += 3) {  // normal at every vertex
+        const double c = n[i] * q[a][i] + n[i + 1] * q[a][i + 1] + n[i + 2] * q[a][i + 2];
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(q[a][i + k], c * n[i + k], 1e-14);
+      }
+      for (std::size_t b = 0; b <= a; ++b) {
+        double d = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) d += q[a][i] * q[b][i];
+        EXPECT_NEAR(d, a == b ? 1.0 : 0.0, 1e-12);
+      }
+    }
+    std::vector<double> full(model.dimension());
+    model.evaluate(x, full);
+    std::vector<double> v = full;
+    problem.project(v);
+    for (const auto& mode : q) {
+      double d = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) d += mode[i] * v[i];
+      EXPECT_NEAR(d, 0, 1e-12 * solver::inf_norm(full));
+    }
+    std::vector<double> twice = v;
+    problem.project(twice);
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(twice[i], v[i], 1e-12 * solver::inf_norm(full));
+    // held_part is what project() took away beyond the normal projection.
+    std::vector<double> normal = full;
+    for (std::size_t i = 0; i < x.size(); i += 3) {
+      const double c = n[i] * full[i] + n[i + 1] * full[i + 1] + n[i + 2] * full[i + 2];
+      for (int k = 0; k < 3; ++k) normal[i + k] = c * n[i + k];
+    }
+    double removed = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) removed = std::max(removed, std::abs(normal[i] - v[i]));
+    EXPECT_GT(removed, 0);
+    EXPECT_NEAR(problem.held_part(full), removed, 1e-12 * solver::inf_norm(full));
+  }
+}
+
+// The oblate vesicle at v = 0.6 from the stress-free spheroid (level 4): lbfgs converges to the
+// centred discocyte and meets the stop rule in the normals where it ends, not only in those where
+// its last cycle began. Before the rigid modes were held its cycles sheared the mesh (the cell
+// translated by 18 µm over 100 cycles, vertices crowded into the rim, triangles collapsed) or ended
+// on an off-centre state (D 9.9 µm); before the frame was renewed after a converged cycle, one
+// cycle converged on the start spheroid's normals with 0.03 ε/µm along its own. Surface Evolver
+// gives D = 8.277 µm for the same vesicle at level 5 (docs/results/vesicles.md).
+TEST(Vesicle, OblateConvergesToTheCentredDiscocyteInItsOwnNormals) {
+  const mesh::Surface s = mesh::stress_free_spheroid(4, 140, 0.94);
+  energy::ModelParams p;
+  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
+  for (energy::Property q : {energy::Property::Bending, energy::Property::TotalArea, energy::Property::Volume})
+    p.set_law(q, energy::LawKind::Quadratic);
+  p.bending_discretisation = energy::BendingDiscretisation::Vertex;
+  const double R0 = std::sqrt(140 / (4 * M_PI));
+  p.V0 = 0.6 * 4 * M_PI / 3 * R0 * R0 * R0;
+  energy::Model model(s.mesh, s.x, p, true);
+  const solver::Options o;
+  const solver::Result r = solver::solve(model, s.x, o);
+  ASSERT_TRUE(r.converged) << r.stop_reason << " " << r.message;
+  const mesh::TriMesh end(s.mesh.num_vertices(), r.faces.empty() ? s.mesh.faces() : r.faces);
+  energy::Model at_end(end, r.x, p, true);
+  solver::Problem problem(at_end, r.x);
+  problem.set_normal_frame(mesh::vertex_normals(end, r.x));
+  problem.hold_rigid_modes(r.x);
+  std::vector<double> g;
+  problem.evaluate(r.x, g);
+  EXPECT_LE(solver::inf_norm(g), o.gtol);
+  EXPECT_LE(r.regularisation.held_residual, o.gtol);
+  geometry::Geometry geo(end);
+  geo.update(r.x, geometry::kAngles | geometry::kVolume);
+  EXPECT_NEAR(analysis::measure_shape(geo, p.D0, 0).diameter, 8.277, 0.05);
 }
 
 // A vesicle without skeleton (bending on vertices, A and V) converges by the default stop at

@@ -173,10 +173,12 @@ void print_outcome(const Execution& ex, double write_time, const std::string& di
     const nlohmann::json& g = summary["regularisation"];
     std::fprintf(stderr,
                  "fluid membrane: %d lbfgs cycles on normal frames, %d edge flips; smallest triangle angle %.1f° "
-                 "(start %.1f°); tangential |g|inf %.3e ε/µm is not part of the stop rule\n",
+                 "(start %.1f°); tangential |g|inf %.3e ε/µm and the rigid-mode part %.1e ε/µm are not part of "
+                 "the stop rule\n",
                  g["cycles"].get<int>(), g["edge_flips"].get<int>(), g["min_angle_end_deg"].get<double>(),
                  g["min_angle_start_deg"].get<double>(),
-                 g["full_gradient_inf_norm"].is_null() ? NAN : g["full_gradient_inf_norm"].get<double>());
+                 g["full_gradient_inf_norm"].is_null() ? NAN : g["full_gradient_inf_norm"].get<double>(),
+                 g["rigid_mode_residual"].is_null() ? NAN : g["rigid_mode_residual"].get<double>());
   }
   if (r.stability.computed) {
     const solver::Stability& st = r.stability;

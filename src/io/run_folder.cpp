@@ -177,9 +177,13 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
     model.evaluate(r.x, grad);
     const double full = solver::inf_norm(grad);
     out["regularisation"] = {{"stop_rule",
-                              "normal components: ‖n·∇U‖∞ ≤ gtol with n the last cycle's vertex normals (a fluid "
+                              "normal components: ‖n·∇U‖∞ ≤ gtol with n the vertex normals where the last cycle "
+                              "started and ended, less their part along the six rigid motions as normal moves make "
+                              "them (rigid_mode_residual: the mesh's net tangential force and torque; a fluid "
                               "membrane's tangential forces are discretisation artefacts); gradient_inf_norm is that"},
                              {"full_gradient_inf_norm", finite_or_null(full)},
+                             {"rigid_mode_residual", finite_or_null(r.regularisation.held_residual)},
+                             {"fresh_frame_cycles", r.regularisation.fresh_frames},
                              {"cycles", r.regularisation.cycles},
                              {"min_angle_start_deg", r.regularisation.min_angle_start},
                              {"min_angle_end_deg", r.regularisation.min_angle_end},

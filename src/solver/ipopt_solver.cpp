@@ -117,6 +117,7 @@ class MembraneNlp final : public Ipopt::TNLP {
         H_(split.size()),
         curvature_(curvature),
         first_(first),
+        R_(static_cast<Index>(problem.held_modes().size())),
         last_finite_(x0_) {
     const auto& p = problem.params();
     using energy::Property;
@@ -145,7 +146,7 @@ class MembraneNlp final : public Ipopt::TNLP {
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = nx_ + L_ + 2 * H_;
-    m = dense_ + H_;
+    m = dense_ + H_ + R_;
     nnz_jac = jacobian_entries();
     nnz_h = static_cast<Index>(pattern_.rows.size()) + L_;
     style = C_STYLE;
@@ -184,6 +185,12 @@ class MembraneNlp final : public Ipopt::TNLP {
       g[k] = problem_.measure_value(*hard_[k].measure, x) - hard_[k].target;
     for (Index k = 0; k < L_; ++k) g[hard_.size() + k] = lifted_value(k, z) - z[nx_ + k];
     if (H_) split_.row_residuals(geometry(z), p(z), n(z), g + dense_);
+    for (Index k = 0; k < R_; ++k) {  // q_kᵀ(x − x0) = 0: the held rigid modes (Problem::hold_rigid_modes)
+      const std::vector<double>& q = problem_.held_modes()[k];
+      double a = 0;
+      for (Index i = 0; i < nx_; ++i) a += q[i] * (z[i] - x0_[i]);
+      g[dense_ + H_ + k] = a;
+    }
     return true;
   }
   bool eval_jac_g(Index, const Number* z, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
@@ -195,6 +202,9 @@ class MembraneNlp final : public Ipopt::TNLP {
       for (Index k = 0; k < L_; ++k, ++e) rows[e] = C + k, cols[e] = nx_ + k;
       for (Index k = 0; k < 2 * H_; ++k, ++e) rows[e] = C + diad_, cols[e] = nx_ + L_ + k;
       split_.row_pattern(problem_.mesh(), dense_, nx_ + L_, nx_ + L_ + H_, rows + e, cols + e);
+      e += SplitHinges::kRowEntries * H_;
+      for (Index k = 0; k < R_; ++k)
+        for (Index i = 0; i < nx_; ++i, ++e) rows[e] = dense_ + H_ + k, cols[e] = i;
       return true;
     }
     const std::span<const double> x(z, nx_);
@@ -210,6 +220,8 @@ class MembraneNlp final : public Ipopt::TNLP {
       split_.measure_change_gradient(geometry(z), p(z), n(z), diad_row, e + L_, e + L_ + H_);
       split_.row_values(geometry(z), e + L_ + 2 * H_);
     }
+    Number* held = e + L_ + 2 * H_ + SplitHinges::kRowEntries * H_;
+    for (Index k = 0; k < R_; ++k) std::copy_n(problem_.held_modes()[k].begin(), nx_, held + k * nx_);
     return true;
   }
   bool eval_h(Index, const Number* z, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
@@ -324,7 +336,7 @@ class MembraneNlp final : public Ipopt::TNLP {
                                                      std::span<double>(grad.data(), nx_));
     r_.kink.subgradient_residual = inf_norm(grad);
   }
-  Index jacobian_entries() const { return dense_ * nx_ + L_ + 2 * H_ + SplitHinges::kRowEntries * H_; }
+  Index jacobian_entries() const { return (dense_ + R_) * nx_ + L_ + 2 * H_ + SplitHinges::kRowEntries * H_; }
   const double* p(const Number* z) const { return z + nx_ + L_; }
   const double* n(const Number* z) const { return z + nx_ + L_ + H_; }
   const geometry::Geometry& geometry(const Number* z) {
@@ -358,6 +370,7 @@ class MembraneNlp final : public Ipopt::TNLP {
   std::vector<Constraint> hard_;
   std::vector<const energy::GlobalTerm*> lifted_;
   Index L_ = 0, dense_ = 0;                     // lifted terms; rows with a dense x part (hard and lifted)
+  Index R_;                                     // held rigid modes of a normal frame, rows after the split's
   int diad_ = -1;                               // DIAD's index among the lifted terms when it is split
   unsigned direct_mask_ = 0, lifted_mask_ = 0;  // terms evaluated on x; terms on their lifted variable
   std::vector<double> x_, s_, g_, last_finite_;

@@ -1,6 +1,7 @@
 #include "solver/problem.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace rbc::solver {
 
@@ -38,16 +39,81 @@ const energy::Evaluation& Problem::evaluate(std::span<const double> x, std::vect
 
 void Problem::set_normal_frame(std::vector<double> normals) {
   normals_ = std::move(normals);
+  held_.clear();
   have_last_ = false;  // the cached gradient was projected differently
+}
+
+namespace {
+
+double dot(std::span<const double> a, std::span<const double> b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+// v_v ← n_v (n_v·v_v).
+void onto_normals(std::span<const double> normals, std::span<double> v) {
+  for (std::size_t i = 0; i < v.size(); i += 3) {
+    const double* n = &normals[i];
+    const double c = n[0] * v[i] + n[1] * v[i + 1] + n[2] * v[i + 2];
+    for (int k = 0; k < 3; ++k) v[i + k] = c * n[k];
+  }
+}
+
+}  // namespace
+
+void Problem::hold_rigid_modes(std::span<const double> x) {
+  held_.clear();
+  if (normals_.empty()) return;
+  const std::size_t n = x.size();
+  double c[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) c[i % 3] += x[i] / static_cast<double>(n / 3);
+  for (int mode = 0; mode < 6; ++mode) {
+    std::vector<double> m(n);
+    for (std::size_t i = 0; i < n; i += 3) {
+      const double r[3] = {x[i] - c[0], x[i + 1] - c[1], x[i + 2] - c[2]};
+      if (mode < 3) {
+        m[i + mode] = 1;
+      } else {  // e_k × r
+        const int k = mode - 3, a = (k + 1) % 3, b = (k + 2) % 3;
+        m[i + a] = -r[b], m[i + b] = r[a];
+      }
+    }
+    const double rigid = std::sqrt(dot(m, m));
+    onto_normals(normals_, m);
+    for (int pass = 0; pass < 2; ++pass)  // Gram–Schmidt, twice for orthogonality to rounding
+      for (const auto& q : held_) {
+        const double a = dot(q, m);
+        for (std::size_t i = 0; i < n; ++i) m[i] -= a * q[i];
+      }
+    const double norm = std::sqrt(dot(m, m));
+    if (norm < 0.1 * rigid) continue;
+    for (double& e : m) e /= norm;
+    held_.push_back(std::move(m));
+  }
+  have_last_ = false;
 }
 
 void Problem::project(std::span<double> v) const {
   if (normals_.empty()) return;
-  for (std::size_t i = 0; i < v.size(); i += 3) {
-    const double* n = &normals_[i];
-    const double c = n[0] * v[i] + n[1] * v[i + 1] + n[2] * v[i + 2];
-    for (int k = 0; k < 3; ++k) v[i + k] = c * n[k];
+  onto_normals(normals_, v);
+  for (const auto& q : held_) {
+    const double a = dot(q, v);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] -= a * q[i];
   }
+}
+
+double Problem::held_part(std::span<const double> v) const {
+  if (held_.empty()) return 0;
+  std::vector<double> along(v.size(), 0.0), normal(v.begin(), v.end());
+  onto_normals(normals_, normal);
+  for (const auto& q : held_) {
+    const double a = dot(q, normal);
+    for (std::size_t i = 0; i < v.size(); ++i) along[i] += a * q[i];
+  }
+  double m = 0;
+  for (double e : along) m = std::max(m, std::abs(e));
+  return m;
 }
 
 const geometry::Geometry& Problem::geometry_at(std::span<const double> x, unsigned needs) {

@@ -42,8 +42,22 @@ class Problem {
   /// maps a step onto them. This is the problem a fluid membrane's cycles minimise
   /// (regularisation.h): its energy has no tangential stiffness, so tangential steps only drift.
   void set_normal_frame(std::vector<double> normals);
-  /// v_v ← n_v (n_v·v_v) under a normal frame; unchanged without one.
+  /// Under a normal frame, also keeps every step out of the rigid motions as the frame can make
+  /// them (the normal components n_v (n_v·r(x_v)) of the three translations and three rotations
+  /// about the centroid of x): they are not rigid there but rigid motions plus a tangential shear
+  /// of the mesh, and the energy's slope along them is the mesh's net tangential force and torque,
+  /// discretisation artefacts of a fluid membrane. A cycle that followed them sheared its mesh until
+  /// triangles collapsed (regularisation.h). A rotation the frame cannot make (about an axis of
+  /// symmetry: normal part below a tenth of the rigid field) is not held.
+  void hold_rigid_modes(std::span<const double> x);
+  /// v ← its projection onto the normals, minus its part along the held rigid modes; unchanged
+  /// without a frame.
   void project(std::span<double> v) const;
+  /// The held rigid modes (orthonormal, 3·#V each; empty unless hold_rigid_modes ran): Ipopt
+  /// holds them as linear constraints, so that its steps stay where lbfgs's do.
+  const std::vector<std::vector<double>>& held_modes() const { return held_; }
+  /// ‖Q Qᵀ Π v‖∞: the part of v that project() removes along the held rigid modes (0 without).
+  double held_part(std::span<const double> v) const;
   /// The normal frame's unit normals (3·#V), empty without one.
   std::span<const double> normal_frame() const { return normals_; }
   long evaluations() const { return evaluations_; }
@@ -89,8 +103,9 @@ class Problem {
   unsigned last_mask_ = 0;
   bool have_last_ = false;
   energy::Evaluation last_;
-  std::vector<double> normals_;  // the normal frame, if any
-  geometry::Geometry geom_;      // for points the model's own geometry is not at
+  std::vector<double> normals_;            // the normal frame, if any
+  std::vector<std::vector<double>> held_;  // orthonormal held rigid modes of the frame, if any
+  geometry::Geometry geom_;                // for points the model's own geometry is not at
   std::vector<std::unique_ptr<energy::GlobalMeasure>> measures_;
 };
 

@@ -21,19 +21,24 @@ double min_angle(const mesh::TriMesh& m, const std::vector<double>& x) {
   return mesh::mesh_quality(m, x).min_angle;
 }
 
-// One minimiser run on its own model of `mesh`, counted on from `evaluations` and appended to
-// `all` (history, iterations).
+// One minimiser run on its own model of `mesh`, in the normal frame at x with its rigid modes held,
+// counted on from `evaluations` and appended to `all` (history, iterations); `held` gets the part
+// of the end gradient along the held modes (what the stop rule leaves out).
 Result run_on(const mesh::TriMesh& mesh, const energy::ModelParams& params, const std::vector<double>& x, Method m,
-              const Options& o, const Hooks& hooks, Result& all) {
+              const Options& o, const Hooks& hooks, Result& all, double& held) {
   energy::Model continued(mesh, x, params, true);
   std::optional<energy::Model> pure;
   if (m == Method::Ipopt) pure.emplace(continued.with_continuation(false));
   Problem problem(pure ? *pure : continued, x);
   problem.add_evaluations(all.evaluations);
   problem.set_normal_frame(mesh::vertex_normals(mesh, x));
+  problem.hold_rigid_modes(x);
   Monitor mon(problem, o, hooks.progress);
   Result r = m == Method::Ipopt ? ipopt(problem, o, mon) : lbfgs(problem, o, hooks, mon);
   mon.finish(r);
+  std::vector<double> raw(r.x.size());
+  problem.model().evaluate(r.x, raw);
+  held = problem.held_part(raw);
   all.evaluations = r.evaluations;
   all.iterations += r.iterations;
   all.factorizations += r.factorizations;
@@ -109,11 +114,20 @@ Result solve_regularised(const energy::Model& model, const std::vector<double>& 
   for (int c = 1;; ++c) {
     Hooks h = later;
     h.resume = c == 1 ? hooks.resume : nullptr;
-    r = run_on(*mesh, model.params(), x, Method::Lbfgs, cycle, h, all);
+    r = run_on(*mesh, model.params(), x, Method::Lbfgs, cycle, h, all, report.held_residual);
     report.cycles = c;
     // The angle is watched every few iterations only: a converged iterate is checked again.
     const double end_angle = min_angle(*mesh, r.x);
     if (r.converged && end_angle < kMinAngle) r.converged = false, r.stop_reason = "mesh_quality";
+    // The stop rule is judged in the normals where the run ends, not where its cycle began (the
+    // level-4 oblate vesicle converged in one cycle on the start spheroid's normals, with the
+    // gradient 0.03 ε/µm along its own): a cycle that moved goes on in a fresh frame, unregularised,
+    // until one converges where it starts.
+    if (r.converged && r.iterations > 0 && c < kMaxCycles) {
+      x = r.x;
+      ++report.fresh_frames;
+      continue;
+    }
     // A cycle also ends when its frame has gone stale: normals fixed at its start no longer
     // point across the surface after a large change of shape, and progress stalls.
     const bool renew = r.stop_reason == "mesh_quality" || r.stop_reason == "stalled" || r.stop_reason == "line_search";
@@ -131,7 +145,7 @@ Result solve_regularised(const energy::Model& model, const std::vector<double>& 
     note = "lbfgs cycles: " + std::to_string(all.evaluations) + " evaluations (converged); ";
     std::vector<double> feasible = r.x;
     restore_area_and_volume(*mesh, model.params(), feasible);
-    r = run_on(*mesh, model.params(), feasible, Method::Ipopt, o, later, all);
+    r = run_on(*mesh, model.params(), feasible, Method::Ipopt, o, later, all, report.held_residual);
   }
   report.min_angle_end = min_angle(*mesh, r.x);
   if (r.stop_reason == "mesh_quality")

@@ -6,8 +6,11 @@
 // edges are then flipped to the Delaunay criterion (mesh/equiangulation.h) and the vertices
 // averaged along the surface (mesh/tangential_relaxation.h), which change the shape at second
 // order only; and a fresh lbfgs (new model on the new connectivity, new curvature memory, new
-// preconditioner) goes on. A run converges only on an iterate that meets the gradient rule with
-// every angle at or above kMinAngle. Ipopt then starts from that equilibrium (A, V held hard).
+// preconditioner) goes on. Every cycle holds the rigid motions as its frame makes them
+// (Problem::hold_rigid_modes), and a cycle that converged after moving is checked on a frame taken
+// where it ended. A run converges only on an iterate that meets the gradient rule in its own
+// normals with every angle at or above kMinAngle. Ipopt then starts from that equilibrium (A, V
+// held hard, the rigid modes as linear constraints).
 #include "solver/solver.h"
 
 namespace rbc::solver {

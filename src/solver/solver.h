@@ -51,9 +51,11 @@ struct KinkStop {
 /// What the fluid-membrane regulariser did (solver/regularisation.h).
 struct Regularisation {
   bool used = false;
-  int cycles = 0;                                      // lbfgs cycles (relaxations + 1)
-  double min_angle_start = 0, min_angle_end = 0;       // smallest triangle angle (degrees)
-  int flips = 0;                                       // edges flipped in all
+  int cycles = 0;                                 // lbfgs cycles (relaxations + 1)
+  double min_angle_start = 0, min_angle_end = 0;  // smallest triangle angle (degrees)
+  int flips = 0;                                  // edges flipped in all
+  int fresh_frames = 0;                           // cycles that only renewed a converged cycle's frame
+  double held_residual = 0;  // ‖n·∇U‖∞ along the held rigid modes at the end (Problem::hold_rigid_modes)
   std::vector<std::pair<double, double>> relaxations;  // smallest angle before and after each
 };
 
