@@ -11,6 +11,7 @@ add_library(rbc_core STATIC
   util/share_dir.cpp
   util/threads.cpp
   geometry/geometry.cpp
+  geometry/hinge_angle.cpp
   geometry/totals.cpp
   geometry/hessians.cpp
   geometry/point_triangle.cpp

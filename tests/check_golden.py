@@ -47,9 +47,15 @@ for name in sorted(f[:-5] for f in os.listdir(here) if f.endswith(".json")):
     # paths differ between CPUs) moved the level-3 discocyte's volume energy by 4.6e-6 of itself,
     # 5e-9 of the total, between two machines of this kind building and running the same commit.
     total = abs(g["observables"].get("energy.total", 0))
+    # The mirror asymmetry (a distance over the diameter) of a symmetric end state is zero but for
+    # the stop point's residue, and that residue is all a relative comparison would guard: the
+    # level-2 deflated sphere's moved from 2.2e-8 to 3.3e-9 when Φ's series became a table, every
+    # other observable within 1e-6. It is compared in units of the diameter: a millionth is symmetric.
     for k, want in g["observables"].items():
         got = now.get(k)
         scale = max(abs(want), total) if k.startswith("energy.") else abs(want)
+        if k == "measures.mirror_asymmetry":
+            scale = 1.0
         if got is None or abs(got - want) > ab + rel * scale:
             bad.append(f"{k}: {got} against {want}")
     checked += 1

@@ -37,6 +37,24 @@ TEST_P(BarrierAllLimits, SeriesAndClosedFormAgreeWhereTheyMeet) {
   for (double d : {r, -r, 0.5 * r, -0.5 * r}) EXPECT_NEAR(B.phi_series(d) / B.phi_closed(d), 1.0, 1e-13);
 }
 
+// The piecewise table phi() uses inside the series radius against the 64-term series it was made
+// from, across every piece (their centres, edges and between) and at the pieces' joins.
+TEST_P(BarrierAllLimits, TableMatchesTheSeriesAcrossItsPieces) {
+  const auto [set, n] = GetParam();
+  const auto [L, U] = kLimits[set];
+  const BarrierIntegral B(L, U, n);
+  const double R = B.series_radius();
+  double worst = 0;
+  for (int i = -1000; i <= 1000; ++i) {
+    const double d = R * i / 1000.0;
+    if (d == 0) continue;
+    worst = std::max(worst, std::abs(B.phi_table(d) / B.phi_series(d) - 1));
+  }
+  EXPECT_LT(worst, 1e-15) << "limits (" << L << ", " << U << ") n=" << n;
+  for (double d : {1e-150, -1e-150, 1e-12 * R, -R, R}) EXPECT_NEAR(B.phi_table(d) / B.phi_series(d), 1.0, 1e-15) << d;
+  EXPECT_EQ(B.phi_table(0.0), 0.0);
+}
+
 TEST_P(BarrierAllLimits, ForceAndStiffnessAreTheDerivatives) {
   const auto [set, n] = GetParam();
   const auto [L, U] = kLimits[set];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/shape_measures.h"
+#include "geometry/hinge_angle.h"
 #include "mesh/shapes.h"
 
 using namespace rbc;
@@ -59,3 +60,23 @@ TEST(Measures, BiconcaveDiscHasKnownDiameterAndThicknesses) {
 }
 
 }  // namespace
+
+// The table-based hinge angle against atan2 on the unit circle: every angle from −π to π (the
+// table's range, its fallback and the switch between them at |θ| = π/2), tiny angles, and ±0.
+TEST(HingeAngle, MatchesAtan2OnTheUnitCircle) {
+  double worst = 0;
+  for (int i = -200000; i <= 200000; ++i) {
+    const double theta = M_PI * i / 200000.0;
+    const double s = std::sin(theta), c = std::cos(theta);
+    worst = std::max(worst, std::abs(rbc::geometry::hinge_angle(s, c) - std::atan2(s, c)));
+  }
+  EXPECT_LT(worst, 5e-16);
+  for (double theta : {1e-12, 1e-6, -1e-6, M_PI / 2, -M_PI / 2})
+    EXPECT_NEAR(rbc::geometry::hinge_angle(std::sin(theta), std::cos(theta)), theta, 4e-16 * std::abs(theta)) << theta;
+  for (double theta : {1e-300, 1e-30, 1e-20, 0.031, 0.032, 0.4}) {  // odd, and the first piece's edge
+    EXPECT_EQ(rbc::geometry::hinge_angle(-std::sin(theta), std::cos(theta)),
+              -rbc::geometry::hinge_angle(std::sin(theta), std::cos(theta)));
+    EXPECT_NEAR(rbc::geometry::hinge_angle(std::sin(theta), std::cos(theta)), theta, 4e-16 * theta) << theta;
+  }
+  EXPECT_EQ(rbc::geometry::hinge_angle(0.0, 1.0), 0.0);
+}

@@ -73,8 +73,23 @@ BarrierIntegral::BarrierIntegral(double lower, double upper, int n) : lo_(lower)
     H.swap(next);
   }
   series_.resize(kMaxSeriesTerms);
-  for (int k = 0; k < kMaxSeriesTerms; ++k) series_[k] = static_cast<double>(H[k] / (k + 2));
+  std::vector<long double> psi(kMaxSeriesTerms);  // ψ = Φ/δ² = Σ_k psi[k] δ^k
+  for (int k = 0; k < kMaxSeriesTerms; ++k) psi[k] = H[k] / (k + 2), series_[k] = static_cast<double>(psi[k]);
   series_radius_ = 0.25 * std::min(-lo_, hi_);
+  // Piece p covers [−R + 2hp, −R + 2h(p + 1)], half-width h = R/kPieces; about its centre c,
+  // ψ(c + h t) = Σ_j a_j t^j with a_j = h^j Σ_k psi[k] C(k, j) c^(k−j).
+  const long double R = series_radius_, half = R / kPieces;
+  piece_scale_ = static_cast<double>(kPieces / (2 * R));
+  table_.assign(kPieces * kCoefficients, 0.0);
+  for (int p = 0; p < kPieces; ++p) {
+    const long double c = -R + half * (2 * p + 1);
+    for (int j = 0; j < kCoefficients; ++j) {
+      long double a = 0;
+      for (int k = kMaxSeriesTerms - 1; k >= j; --k) a = a * c + psi[k] * binomial(k, j);
+      // The Horner sum above is Σ_k psi[k] C(k, j) c^(k − j) (its powers of c count from j).
+      table_[p * kCoefficients + j] = static_cast<double>(a * std::pow(half, static_cast<long double>(j)));
+    }
+  }
   for (int b = 0; b < 8; ++b) {
     bin_radius_[b] = std::ldexp(series_radius_, b - 7);
     // Smallest count whose neglected tail is below 1e-18 of the leading term at this radius.
@@ -126,11 +141,6 @@ double BarrierIntegral::phi_closed(double d) const {
     sum_p += pow_p, sum_q += pow_q;
   }
   return s;
-}
-
-double BarrierIntegral::phi(double d) const {
-  if (!(d > lo_ && d < hi_)) return kInf;
-  return std::abs(d) <= series_radius_ ? phi_series(d) : phi_closed(d);
 }
 
 }  // namespace rbc::energy

@@ -4,14 +4,19 @@
 // and its energy integral Φ_n(δ) = ∫_0^δ f(ψ) dψ (Eq. 19), so that Û = k̂ Φ_n.
 //
 // Φ_n is evaluated two ways, each where it is accurate:
-//  * a power series about 0 (coefficients computed once, in long double), for
-//    |δ| ≤ 0.25·min(−δL, δU); the closed form cancels badly there;
+//  * for |δ| ≤ 0.25·min(−δL, δU), where the closed form cancels badly, as δ² ψ(δ) with ψ a
+//    piecewise polynomial: 32 pieces of degree 8, each the Taylor expansion of ψ about its
+//    centre, re-expanded once in long double from the power series about 0; the nearest pole of
+//    ψ is 96 half-widths away, so the neglected tail is below 1e-17 of ψ. Nine multiply-adds per
+//    element where the series needed up to ~30 (it was a quarter of an evaluation's time);
 //  * the closed form of docs/model.md §5.3 for any integer n ≥ 1, with every
 //    ∫p^(−i) written through log1p/expm1 so that no single piece cancels.
 // docs/model.md §5.3 suggests Gauss–Legendre for small δ; the series is as accurate and
 // several times cheaper per element (one Horner loop, no pow), which matters
 // because it runs ~20 000 times per energy evaluation.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -28,8 +33,11 @@ class BarrierIntegral {
   double upper() const { return hi_; }
   int n() const { return n_; }
 
-  /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU).
-  double phi(double d) const;
+  /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU). Inline, as the table it reads.
+  double phi(double d) const {
+    if (!(d > lo_ && d < hi_)) return kInf;
+    return std::abs(d) <= series_radius_ ? phi_table(d) : phi_closed(d);
+  }
   /// f(δ) = dΦ/dδ; +inf / −inf outside the limits.
   double force(double d) const {
     if (!(d > lo_ && d < hi_)) return d > 0 ? kInf : -kInf;
@@ -53,15 +61,35 @@ class BarrierIntegral {
   /// Nonlinearity ratio r = 1 + 1/((−δL)δU): the linear modulus is K = k̂ r^n (Eq. 20).
   double ratio() const { return 1.0 + 1.0 / (-lo_ * hi_); }
 
-  /// The two evaluation paths, exposed so tests can check each where the other is valid.
+  /// The evaluation paths, exposed so tests can check each where the other is valid: the
+  /// piecewise table phi() uses inside the series radius, the series it was made from, and the
+  /// closed form.
+  double phi_table(double d) const {
+    const double u = (d + series_radius_) * piece_scale_;  // [0, kPieces] across [−R, R]
+    const int p = std::clamp(static_cast<int>(u), 0, kPieces - 1);
+    const double t = 2 * (u - p) - 1;
+    const double* a = &table_[p * kCoefficients];
+    // Horner. Estrin's scheme (half the dependent latency) measured 2 % faster over the whole
+    // evaluation, and its other rounding sent NLopt's line search on the stretched level-3
+    // discocyte (Solvers.AllFourStretchTheSmallDiscocyteAlike) to "no progress": there NLopt works
+    // at the rounding floor and either rounding is a coin toss.
+    double psi = a[kCoefficients - 1];
+    for (int j = kCoefficients - 2; j >= 0; --j) psi = psi * t + a[j];
+    return d * d * psi;
+  }
   double phi_series(double d) const;
   double phi_closed(double d) const;
+  /// The radius within which phi() uses the table.
+  double series_radius() const { return series_radius_; }
 
  private:
   double lo_, hi_;
   int n_;
   double series_radius_;        // 0.25·min(−δL, δU)
   std::vector<double> series_;  // Φ = δ² Σ_k series_[k] δ^k
+  static constexpr int kPieces = 32, kCoefficients = 9;
+  double piece_scale_ = 0;     // kPieces / (2 series_radius_): δ ↦ piece coordinate
+  std::vector<double> table_;  // ψ on piece p: Σ_j table_[9p + j] t^j, t ∈ [−1, 1] across the piece
   // Terms needed for full double precision when |δ| ≤ series_radius_/2^(7−b), b = 0..7.
   std::array<double, 8> bin_radius_{};
   std::array<int, 8> bin_terms_{};

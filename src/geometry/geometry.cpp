@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/hinge_angle.h"
 #include "util/parallel.h"
 
 namespace rbc::geometry {
@@ -86,7 +87,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       const double *na = &normal_[3 * edges[j].fa], *nb = &normal_[3 * edges[j].fb];
       double c[3];
       cross(na, nb, c);
-      theta_[j] = std::atan2(dot(c, &unit_[3 * j]), dot(na, nb));
+      theta_[j] = hinge_angle(dot(c, &unit_[3 * j]), dot(na, nb));
     });
 }
 
