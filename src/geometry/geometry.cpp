@@ -45,27 +45,7 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       unit_(3 * mesh.num_edges()),
       normal_(3 * mesh.num_faces()),
       area_(mesh.num_faces()),
-      theta_(mesh.num_edges()) {
-  if (!parallel_) return;
-  // Each vertex's slots in the order the serial scatter reaches them: edges by index (length,
-  // then angle), then faces by index (area), then faces again (volume).
-  const int nv = mesh.num_vertices(), ne = mesh.num_edges(), nf = mesh.num_faces();
-  std::vector<std::vector<int>> of(nv);
-  for (int j = 0; j < ne; ++j) {
-    const mesh::Edge& E = mesh.edges()[j];
-    of[E.v1].push_back(6 * j), of[E.v2].push_back(6 * j + 1);
-    of[E.v1].push_back(6 * j + 2), of[E.v2].push_back(6 * j + 3);
-    of[E.w3].push_back(6 * j + 4), of[E.w4].push_back(6 * j + 5);
-  }
-  for (int pass = 0; pass < 2; ++pass)
-    for (int t = 0; t < nf; ++t)
-      for (int k = 0; k < 3; ++k) of[mesh.faces()[t][k]].push_back(6 * ne + 3 * nf * pass + 3 * t + k);
-  slot_start_.assign(nv + 1, 0);
-  for (int v = 0; v < nv; ++v) slot_start_[v + 1] = slot_start_[v] + static_cast<int>(of[v].size());
-  slots_.reserve(slot_start_[nv]);
-  for (const auto& list : of) slots_.insert(slots_.end(), list.begin(), list.end());
-  contribution_.resize(3 * (6 * static_cast<std::size_t>(ne) + 6 * static_cast<std::size_t>(nf)));
-}
+      theta_(mesh.num_edges()) {}
 
 bool Geometry::current_at(std::span<const double> x, unsigned needs) const {
   return (computed_ & needs) == needs && x.size() == x_.size() && std::equal(x.begin(), x.end(), x_.begin());
@@ -175,16 +155,6 @@ void hinge_gradient(const double* e, double l, const double* r3, const double* r
 void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
-  if (parallel_) {
-    const std::vector<double>* da = &adj.da;
-    if (!adj.ds.empty()) {
-      da_ = adj.da;
-      for (int j = 0; j < mesh_.num_edges(); ++j) da_[edges[j].fa] += adj.ds[j], da_[edges[j].fb] += adj.ds[j];
-      da = &da_;
-    }
-    backprop_gathered(adj, *da, g);
-    return;
-  }
   double k[12];
   for (int j = 0; j < mesh_.num_edges(); ++j) {
     const mesh::Edge& E = edges[j];
@@ -221,59 +191,6 @@ void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
         axpy(adj.dV / 6.0, c3, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
       }
   for (std::size_t i = 0; i < adj.dx.size(); ++i) g[i] += adj.dx[i];
-}
-
-void Geometry::backprop_gathered(const Adjoint& adj, const std::vector<double>& da, std::span<double> g) const {
-  const auto& faces = mesh_.faces();
-  const int ne = mesh_.num_edges(), nf = mesh_.num_faces();
-  double* c = contribution_.data();
-  // The products the serial scatter adds, each written once (the same d · k, so the same bits).
-  parallel::for_each(ne, true, [&](int j) {
-    double k[12];
-    if (const double d = adj.dl[j]; d != 0) {
-      length_gradient(j, k);
-      for (int i = 0; i < 6; ++i) c[18 * j + i] = d * k[i];
-    }
-    if (const double d = adj.dtheta[j]; d != 0) {
-      angle_gradient(j, k);
-      for (int i = 0; i < 12; ++i) c[18 * j + 6 + i] = d * k[i];
-    }
-  });
-  double* area = c + 18 * static_cast<std::size_t>(ne);
-  double* volume = area + 9 * static_cast<std::size_t>(nf);
-  parallel::for_each(nf, true, [&](int t) {
-    double k[9];
-    if (const double d = da[t]; d != 0) {
-      area_gradient(t, k);
-      for (int i = 0; i < 9; ++i) area[9 * t + i] = d * k[i];
-    }
-    if (adj.dV != 0)
-      for (int v = 0; v < 3; ++v) {
-        const int q = faces[t][(v + 1) % 3], r = faces[t][(v + 2) % 3];
-        double c3[3];
-        cross(&x_[3 * q], &x_[3 * r], c3);
-        for (int i = 0; i < 3; ++i) volume[9 * t + 3 * v + i] = adj.dV / 6.0 * c3[i];
-      }
-  });
-  // Each vertex adds its own slots in the serial order, skipping those the serial scatter skips
-  // (an element whose adjoint is zero).
-  const bool with_dx = !adj.dx.empty();
-  parallel::for_each(mesh_.num_vertices(), true, [&](int v) {
-    double s[3] = {g[3 * v], g[3 * v + 1], g[3 * v + 2]};
-    for (int n = slot_start_[v]; n < slot_start_[v + 1]; ++n) {
-      const int slot = slots_[n];
-      if (slot < 6 * ne) {
-        const int j = slot / 6, role = slot % 6;
-        if ((role < 2 ? adj.dl[j] : adj.dtheta[j]) == 0) continue;
-      } else {
-        const int f = slot - 6 * ne, t = (f % (3 * nf)) / 3;
-        if ((f < 3 * nf ? da[t] : adj.dV) == 0) continue;
-      }
-      const double* p = c + 3 * static_cast<std::size_t>(slot);
-      s[0] += p[0], s[1] += p[1], s[2] += p[2];
-    }
-    for (int i = 0; i < 3; ++i) g[3 * v + i] = with_dx ? s[i] + adj.dx[3 * v + i] : s[i];
-  });
 }
 
 }  // namespace rbc::geometry

@@ -58,9 +58,6 @@ class Geometry {
   double delta_a_prime(double D0, double eps) const;
 
   /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
-  /// On several threads (parallel()) the elements' contributions are computed in parallel and each
-  /// vertex then sums its own in the order the serial scatter adds them, so that the gradient is
-  /// the same to the last bit on any number of threads.
   void backprop(const Adjoint& adj, std::span<double> grad) const;
 
   /// Per-element gradients (docs/model.md §6), the kernels of backprop and of the Gauss–Newton blocks:
@@ -79,12 +76,6 @@ class Geometry {
   std::vector<double> theta_;          // per edge
   double volume_ = 0;
   mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
-  // The parallel backprop: every element's contribution to each of its vertices (3 doubles per
-  // slot: an edge's length to v1, v2 and angle to v1, v2, w3, w4; a face's area, then its volume,
-  // to its three vertices), and each vertex's slots in the serial scatter's order (CSR).
-  void backprop_gathered(const Adjoint& adj, const std::vector<double>& da, std::span<double> grad) const;
-  mutable std::vector<double> contribution_;
-  std::vector<int> slot_start_, slots_;
 };
 
 /// ∂θ/∂(x_v1, x_v2, x_w3, x_w4) of one hinge from its unit edge e (v1 → v2), length l, wings
