@@ -91,6 +91,25 @@ TEST(ShapeClass, SpiculatedSphereIsAnEchinocyteWithItsSpiculesCounted) {
   }
 }
 
+// Spicule size on the bumpy sphere: r = R0 (1 + H e^{−(1−cos α)/w²}), a Gaussian of angular width w
+// and height H R0 (R0 = 3.34 µm). The foot is where the curvature falls to the body's, a fixed
+// multiple of w, so the measured height is a fixed fraction of H R0 (below it: the foot is raised)
+// that grows in proportion to H, and the base width grows with w.
+TEST(ShapeClass, SpiculeHeightAndBaseWidthFollowTheBumps) {
+  const auto base = classify(bumpy_sphere(5, 12, 0.25, 0.12));
+  const auto taller = classify(bumpy_sphere(5, 12, 0.35, 0.12));
+  const auto wider = classify(bumpy_sphere(5, 12, 0.25, 0.15));
+  for (const auto* c : {&base, &taller, &wider}) ASSERT_EQ(c->spicules_measured, 12);
+  EXPECT_GT(base.spicule_height, 0.4 * 0.25 * 3.34);
+  EXPECT_LT(base.spicule_height, 0.25 * 3.34);
+  EXPECT_NEAR(taller.spicule_height / base.spicule_height, 0.35 / 0.25, 0.15);
+  EXPECT_NEAR(wider.spicule_base_width / base.spicule_base_width, 0.15 / 0.12, 0.15);
+  EXPECT_GT(base.spicule_base_width, 2 * 0.12 * 3.34);  // at least one angular width across each side
+  const auto none = classify(mapped(4, [](double* q) { q[0] *= 3.34, q[1] *= 3.34, q[2] *= 3.34; }));
+  EXPECT_EQ(none.spicules_measured, 0);
+  EXPECT_TRUE(std::isnan(none.spicule_height));
+}
+
 TEST(ShapeClass, SmoothSphereAndEllipsoidHaveNoSpiculesOrDimples) {
   const auto sphere = classify(mapped(4, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; }));
   EXPECT_EQ(sphere.family, "spherocyte");

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -53,6 +54,54 @@ std::vector<Region> regions(const Adjacency& adj, const std::vector<char>& in) {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+// Height and base width of the spicules ([T]'s Figs. 8–9), medians in µm. A spicule's foot is where
+// the curvature falls back to the body's: its base is the boundary ring of the connected region of
+// h above the median h that holds its tip region. Height: from the base ring's mean level to the
+// tip, along the tip region's mean normal; base width: twice the ring's mean distance from that
+// axis. A spicule whose region above the median holds another one (joined feet) is not measured.
+template <class Position>
+void spicule_size(const Adjacency& adj, const std::vector<double>& h, const Position& p,
+                  const std::vector<Region>& spicules, ShapeClass& c) {
+  const int nv = static_cast<int>(h.size());
+  std::vector<double> sorted = h;
+  std::nth_element(sorted.begin(), sorted.begin() + nv / 2, sorted.end());
+  const double body = sorted[nv / 2];
+  std::vector<char> raised(nv);
+  for (int v = 0; v < nv; ++v) raised[v] = h[v] > body;
+  const std::vector<Region> feet = regions(adj, raised);
+  std::vector<int> foot_of(nv, -1), on_foot(feet.size(), 0);
+  for (std::size_t k = 0; k < feet.size(); ++k)
+    for (int v : feet[k].vertices) foot_of[v] = static_cast<int>(k);
+  for (const Region& s : spicules) ++on_foot[foot_of[s.vertices[0]]];
+  std::vector<double> heights, widths;
+  for (const Region& s : spicules) {
+    const int k = foot_of[s.vertices[0]];
+    if (on_foot[k] != 1) continue;
+    const Vector3d axis = s.normal.normalized();
+    Vector3d tip = p(s.vertices[0]);
+    for (int v : s.vertices)
+      if (p(v).dot(axis) > tip.dot(axis)) tip = p(v);
+    double depth = 0, radius = 0;
+    int ring = 0;
+    for (int v : feet[k].vertices) {
+      bool edge = false;
+      for (int w : adj[v]) edge |= !raised[w];
+      if (!edge) continue;
+      const Vector3d d = p(v) - tip;
+      depth += d.dot(axis), radius += (d - d.dot(axis) * axis).norm(), ++ring;
+    }
+    if (ring == 0) continue;
+    heights.push_back(-depth / ring), widths.push_back(2 * radius / ring);
+  }
+  auto median = [](std::vector<double>& v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  c.spicules_measured = static_cast<int>(heights.size());
+  c.spicule_height = median(heights), c.spicule_base_width = median(widths);
 }
 
 }  // namespace
@@ -113,6 +162,7 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   // Spicules: separated, small regions of high positive curvature with a sharp tip.
   std::vector<char> high(nv);
   for (int v = 0; v < nv; ++v) high[v] = h[v] > kSpiculeRegion;
+  std::vector<Region> spicules;
   for (Region& r : regions(adj, high)) {
     fill(r, true);
     // Compact too: a sharp rim is a ring of high curvature, not a spicule.
@@ -121,8 +171,11 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
     mid /= r.area;
     double extent = 0;
     for (int v : r.vertices) extent = std::max(extent, (p(v) - mid).norm());
-    c.spicules += r.peak > kSpiculePeak && r.area <= kSpiculeMaxArea * A && extent <= kSpiculeMaxExtent * R;
+    if (r.peak > kSpiculePeak && r.area <= kSpiculeMaxArea * A && extent <= kSpiculeMaxExtent * R)
+      spicules.push_back(std::move(r));
   }
+  c.spicules = static_cast<int>(spicules.size());
+  spicule_size(adj, h, p, spicules, c);
 
   // Concave regions (dimples, cup interiors, invaginations), largest first.
   std::vector<char> low(nv);

@@ -14,10 +14,13 @@
 namespace rbc::analysis {
 
 struct ShapeClass {
-  std::string family;       // stomatocyte | discocyte | echinocyte | spherocyte | other
-  std::string subclass;     // S I … S IV, D, E I … E IV, sphere, or what "other" is
-  int spicules = 0;         // regions of smoothed h > kSpiculeRegion that reach h > kSpiculePeak, small and compact
-  int concave_regions = 0;  // regions of smoothed h < kConcave covering ≥ kConcaveArea of the area
+  std::string family;    // stomatocyte | discocyte | echinocyte | spherocyte | other
+  std::string subclass;  // S I … S IV, D, E I … E IV, sphere, or what "other" is
+  int spicules = 0;      // regions of smoothed h > kSpiculeRegion that reach h > kSpiculePeak, small and compact
+  // Medians over the spicules whose feet are their own (shape_class.cpp says how), µm; NaN if none.
+  double spicule_height = 0, spicule_base_width = 0;
+  int spicules_measured = 0;
+  int concave_regions = 0;        // regions of smoothed h < kConcave covering ≥ kConcaveArea of the area
   bool opposite_dimples = false;  // the two largest concave regions face opposite ways
   double cup_depth = 0;           // deepest concave point below the rim, / height along the cup axis (0 if no cup)
   double cup_opening = 0;         // widest concave point from the axis, / widest point of the cell

@@ -19,6 +19,9 @@ int classify(const std::string& mesh_file, bool json) {
   std::printf("  spicules %d, concave regions %d%s, cup depth %.3f, cup opening %.3f, crenation %.3f\n", c.spicules,
               c.concave_regions, c.opposite_dimples ? " (two, facing opposite ways)" : "", c.cup_depth, c.cup_opening,
               c.crenation);
+  if (c.spicules_measured > 0)
+    std::printf("  spicule height %.3f µm, base width %.3f µm (medians of %d)\n", c.spicule_height,
+                c.spicule_base_width, c.spicules_measured);
   std::printf("  asphericity %.4f, reduced volume %.4f, h = H·R from %.2f to %.2f, roughness %.2f\n", c.asphericity,
               c.reduced_volume, c.h_min, c.h_max, c.roughness);
   return kOk;

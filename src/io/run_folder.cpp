@@ -68,6 +68,9 @@ nlohmann::json shape_json(const analysis::ShapeClass& c) {
   return {{"class", c.family},
           {"subclass", c.subclass},
           {"spicules", c.spicules},
+          {"spicule_height_um", finite_or_null(c.spicule_height)},  // medians over spicules with feet of their own
+          {"spicule_base_width_um", finite_or_null(c.spicule_base_width)},
+          {"spicules_measured", c.spicules_measured},
           {"concave_regions", c.concave_regions},
           {"opposite_dimples", c.opposite_dimples},
           {"cup_depth", c.cup_depth},
