@@ -27,6 +27,18 @@ energy::ModelParams vertex_bending(double m0 = 0) {
   return p;
 }
 
+// Helfrich's vesicle of A0 = 140 µm² at reduced volume v: bending on vertices, A and V, nothing else.
+energy::ModelParams vesicle(double v) {
+  energy::ModelParams p;
+  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
+  for (energy::Property q : {energy::Property::Bending, energy::Property::TotalArea, energy::Property::Volume})
+    p.set_law(q, energy::LawKind::Quadratic);
+  p.bending_discretisation = energy::BendingDiscretisation::Vertex;
+  const double R0 = std::sqrt(140 / (4 * M_PI));
+  p.V0 = v * 4 * M_PI / 3 * R0 * R0 * R0;
+  return p;
+}
+
 // ψ_v = (2M_v − c0 A_v)/√A_v of one vertex, written out here from its definition (M_v = ¼ Σ l θ
 // over the vertex's edges, A_v = ⅓ Σ a over its faces), independently of vertex_bending.cpp.
 double psi(const mesh::TriMesh& mesh, const std::vector<double>& x, int v, double c0) {
@@ -293,13 +305,7 @@ TEST(NormalFrame, HeldRigidModesAreOrthonormalNormalFieldsThatProjectRemoves) {
 // gives D = 8.277 µm for the same vesicle at level 5 (docs/results/vesicles.md).
 TEST(Vesicle, OblateConvergesToTheCentredDiscocyteInItsOwnNormals) {
   const mesh::Surface s = mesh::stress_free_spheroid(4, 140, 0.94);
-  energy::ModelParams p;
-  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
-  for (energy::Property q : {energy::Property::Bending, energy::Property::TotalArea, energy::Property::Volume})
-    p.set_law(q, energy::LawKind::Quadratic);
-  p.bending_discretisation = energy::BendingDiscretisation::Vertex;
-  const double R0 = std::sqrt(140 / (4 * M_PI));
-  p.V0 = 0.6 * 4 * M_PI / 3 * R0 * R0 * R0;
+  const energy::ModelParams p = vesicle(0.6);
   energy::Model model(s.mesh, s.x, p, true);
   const solver::Options o;
   const solver::Result r = solver::solve(model, s.x, o);
@@ -323,13 +329,7 @@ TEST(Vesicle, OblateConvergesToTheCentredDiscocyteInItsOwnNormals) {
 // regulariser did.
 TEST(Vesicle, ConvergesWithRegularisedMesh) {
   const mesh::Surface s = mesh::stress_free_spheroid(4, 140, 0.94);
-  energy::ModelParams p;
-  for (const auto& i : energy::properties()) p.set_law(i.property, energy::LawKind::Off);
-  for (energy::Property q : {energy::Property::Bending, energy::Property::TotalArea, energy::Property::Volume})
-    p.set_law(q, energy::LawKind::Quadratic);
-  p.bending_discretisation = energy::BendingDiscretisation::Vertex;
-  const double R0 = std::sqrt(140 / (4 * M_PI));
-  p.V0 = 0.9 * 4 * M_PI / 3 * R0 * R0 * R0;
+  const energy::ModelParams p = vesicle(0.9);
   energy::Model model(s.mesh, s.x, p, true);
   solver::Options o;
   ASSERT_TRUE(solver::regularise(model, o));
