@@ -19,10 +19,6 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// ε/µm²: the proximal stiffness along the normals of a normal frame (eval_h), about 1/500 of a
-// vertex's bending stiffness κ/l² at level 4.
-constexpr double kNormalProximal = 1.0;
-
 // A hard constraint Q(x) = target, Q one of the problem's global measures.
 struct Constraint {
   const energy::GlobalMeasure* measure;
@@ -256,16 +252,16 @@ class MembraneNlp final : public Ipopt::TNLP {
     // projected, so 2 of every vertex's 3 directions would be singular and Ipopt would regularise
     // every direction to get past them. A unit stiffness on exactly those directions,
     // (I − n nᵀ) per vertex, makes the system regular and keeps every step normal (its tangential
-    // right-hand side is zero). Along the normals a small proximal stiffness kNormalProximal n nᵀ:
-    // the fluid vesicle's exact Hessian has near-neutral modes (the mesh drifting under fixed
-    // normals), and without it the first Newton steps moved vertices by 0.3 µm and the shape was
-    // lost (level 4, v = 0.6; docs/results/vesicles.md).
+    // right-hand side is zero). Along the normals nothing is added: the near-neutral modes that
+    // once needed a proximal stiffness there were the rigid motions as the frame makes them, now
+    // held as constraints, and without it Newton converges in 2–4 iterations where it took 4–36
+    // (docs/results/vesicles.md).
     const std::span<const double> frame = problem_.normal_frame();
     for (std::size_t v = 0; 3 * v < frame.size(); ++v) {
       const double* nv = &frame[3 * v];
       double block[9];
       for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) block[3 * i + j] = (i == j) - (1 - kNormalProximal) * nv[i] * nv[j];
+        for (int j = 0; j < 3; ++j) block[3 * i + j] = (i == j) - nv[i] * nv[j];
       HessianSink(pattern_, values, 1.0).add(static_cast<int>(v), static_cast<int>(v), block);
     }
     return true;
