@@ -90,34 +90,15 @@ BarrierIntegral::BarrierIntegral(double lower, double upper, int n) : lo_(lower)
       table_[p * kCoefficients + j] = static_cast<double>(a * std::pow(half, static_cast<long double>(j)));
     }
   }
-  for (int b = 0; b < 8; ++b) {
-    bin_radius_[b] = std::ldexp(series_radius_, b - 7);
-    // Smallest count whose neglected tail is below 1e-18 of the leading term at this radius.
-    long double tail = 0.0L;
-    int count = kMaxSeriesTerms;
-    for (int k = kMaxSeriesTerms - 1; k > 0; --k) {
-      tail += std::abs(static_cast<long double>(series_[k])) * std::pow(static_cast<long double>(bin_radius_[b]), k);
-      if (tail > 1e-18L * std::abs(static_cast<long double>(series_[0]))) break;
-      count = k;
-    }
-    bin_terms_[b] = count;
-  }
 }
 
 double BarrierIntegral::phi_series(double d) const {
-  // Only as many terms as this |δ| needs: tiny δ (most elements near equilibrium) costs a few FMAs.
-  const double ad = std::abs(d);
-  int terms = kMaxSeriesTerms;
-  for (int b = 0; b < 8; ++b)
-    if (ad <= bin_radius_[b]) {
-      terms = bin_terms_[b];
-      break;
-    }
-  // Even and odd coefficients as two independent Horner chains in δ²: half the dependent
-  // multiply–add latency of one chain (the loop was a third of an evaluation's time).
+  // Every term: the series in double is the reference the table is tested against (it is made
+  // from the same series in long double), not the hot path. Even and odd coefficients as two
+  // Horner chains in δ².
   const double d2 = d * d;
   double even = 0.0, odd = 0.0;
-  int k = terms - 1;
+  int k = kMaxSeriesTerms - 1;
   if (k % 2 == 0) even = series_[k--];
   for (; k > 0; k -= 2) {
     odd = odd * d2 + series_[k];

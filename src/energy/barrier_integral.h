@@ -11,11 +11,10 @@
 //    element where the series needed up to ~30 (it was a quarter of an evaluation's time);
 //  * the closed form of docs/model.md §5.3 for any integer n ≥ 1, with every
 //    ∫p^(−i) written through log1p/expm1 so that no single piece cancels.
-// docs/model.md §5.3 suggests Gauss–Legendre for small δ; the series is as accurate and
-// several times cheaper per element (one Horner loop, no pow), which matters
-// because it runs ~20 000 times per energy evaluation.
+// docs/model.md §5.3 suggests Gauss–Legendre for small δ; the table is as accurate and
+// several times cheaper per element (no pow, no log), which matters because it runs ~20 000
+// times per energy evaluation.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -88,11 +87,8 @@ class BarrierIntegral {
   double series_radius_;        // 0.25·min(−δL, δU)
   std::vector<double> series_;  // Φ = δ² Σ_k series_[k] δ^k
   static constexpr int kPieces = 32, kCoefficients = 9;
-  double piece_scale_ = 0;     // kPieces / (2 series_radius_): δ ↦ piece coordinate
-  std::vector<double> table_;  // ψ on piece p: Σ_j table_[9p + j] t^j, t ∈ [−1, 1] across the piece
-  // Terms needed for full double precision when |δ| ≤ series_radius_/2^(7−b), b = 0..7.
-  std::array<double, 8> bin_radius_{};
-  std::array<int, 8> bin_terms_{};
+  double piece_scale_ = 0;       // kPieces / (2 series_radius_): δ ↦ piece coordinate
+  std::vector<double> table_;    // ψ on piece p: Σ_j table_[9p + j] t^j, t ∈ [−1, 1] across the piece
   std::vector<double> cp_, cq_;  // closed form: Σ_i cp_[i] ∫p^-i + Σ_j cq_[j] ∫q^-j, i,j = 1..n
   std::vector<double> wp_, wq_;  // cp_[i] (−δL)^(1−i)/(1−i), cq_[i] δU^(1−i)/(1−i), i ≥ 2
 };

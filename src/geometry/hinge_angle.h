@@ -5,9 +5,8 @@
 // expansion of atan about its centre (made once in long double from the recurrence of 1/(1 + t²);
 // the nearest singularity, ±i, is at least 128 half-widths away, so the tail is below 1e-20), with
 // the sign of t put back so that θ is exactly odd; the first piece (|θ| < 1/32 rad) by atan's own
-// series, so that small angles keep their relative accuracy. atan2 was 11 % of a nonlinear
-// evaluation.
-// Sharper hinges fall back to std::atan2.
+// series, so that small angles keep their relative accuracy. Sharper hinges fall back to
+// std::atan2. atan2 was 11 % of a nonlinear evaluation.
 #include <algorithm>
 #include <array>
 #include <cmath>
