@@ -32,8 +32,7 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
   // The minimiser starts (lbfgs, and Ipopt's warm phase) approach their targets in stages from far starts; a
   // resumed run is past that. lbfgs and verlet read hooks.resume themselves (their state is richer).
   std::string note;
-  const bool staged_method = o.method == Method::Lbfgs || (o.method == Method::Ipopt && o.ipopt_warm_start);
-  const int stages = !hooks.resume && staged_method ? target_stages(minimiser, o) : 0;
+  const int stages = !hooks.resume && stages_targets(o) ? target_stages(minimiser, o) : 0;
   if (hooks.resume)
     problem.set_x(hooks.resume->x);
   else if (stages > 1)

@@ -57,6 +57,15 @@ bool active(const Problem& problem, energy::Property p) {
   return problem.params().on(p);
 }
 
+// The targets at fraction t of the way from the start's measures to the scene's.
+energy::ModelParams stage_params(const Problem& problem, const Measures& start, double t) {
+  energy::ModelParams p = problem.params();
+  if (active(problem, energy::Property::Volume)) p.V0 = between(start.volume, p.V0, t);
+  if (active(problem, energy::Property::Ddad)) p.dA0 = between(start.delta_a, p.dA0, t);
+  if (active(problem, energy::Property::Diad)) p.dA0_prime = between(start.delta_a_prime, p.dA0_prime, t);
+  return p;
+}
+
 }  // namespace
 
 int target_stages(Problem& problem, const Options& o) {
@@ -76,11 +85,20 @@ int stages_needed(Problem& problem, const std::vector<double>& x0) {
   return stages > 1 ? stages : 0;
 }
 
+bool stages_targets(const Options& o) {
+  return o.method == Method::Lbfgs || (o.method == Method::Ipopt && o.ipopt_warm_start);
+}
+
+std::optional<energy::ModelParams> first_stage(Problem& problem, const Options& o) {
+  const int stages = stages_targets(o) ? target_stages(problem, o) : 0;
+  if (stages <= 1) return std::nullopt;
+  return stage_params(problem, measures(problem, problem.x()), 1.0 / stages);
+}
+
 std::vector<double> approach_targets(Problem& problem, const std::vector<double>& x0, const Options& o, int stages,
                                      const Progress& progress, std::string& note) {
   std::vector<double> x = x0;
   const Measures start = measures(problem, x0);
-  const energy::ModelParams& end = problem.params();
   Options loose = o;
   loose.gtol = std::max(o.gtol, kStageGradient);
   long evaluations = 0;
@@ -88,12 +106,8 @@ std::vector<double> approach_targets(Problem& problem, const std::vector<double>
     // The stages share the run's evaluation budget; what they leave is the last stage's.
     loose.max_evaluations = o.max_evaluations - problem.evaluations() - evaluations;
     if (loose.max_evaluations <= 0) break;
-    const double t = static_cast<double>(k) / stages;
-    energy::ModelParams p = end;
-    if (active(problem, energy::Property::Volume)) p.V0 = between(start.volume, end.V0, t);
-    if (active(problem, energy::Property::Ddad)) p.dA0 = between(start.delta_a, end.dA0, t);
-    if (active(problem, energy::Property::Diad)) p.dA0_prime = between(start.delta_a_prime, end.dA0_prime, t);
-    energy::Model stage_model = problem.model().with_params(p);
+    energy::Model stage_model =
+        problem.model().with_params(stage_params(problem, start, static_cast<double>(k) / stages));
     Problem stage(stage_model, x);
     Monitor m(stage, loose, progress);
     const Result r = lbfgs(stage, loose, {}, m);

@@ -17,12 +17,16 @@
 // hybrid k̂: V fell from 93.7 to 75.9 in 76 evaluations). In stages of at most 25 % the same case
 // walks through the echinocyte series instead (a quasi-static protocol, like a slowly changing
 // medium).
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "solver/monitor.h"
 
 namespace rbc::solver {
+
+/// Whether the method approaches its targets in stages: lbfgs, and Ipopt's warm phase.
+bool stages_targets(const Options& options);
 
 /// Stages for options.target_stages = −1: none if every vertex of the start lies within half a mean
 /// reference edge of the reference (after removing the centroid shift: the stress-free start,
@@ -33,6 +37,12 @@ int target_stages(Problem& problem, const Options& options);
 /// The stages the targets need from x0 (≤ 15 % in V, ≤ 25 % in ΔA0, ΔA0′ each), whatever the
 /// start; 0 if one step will do. solve() uses it when a direct start fails (see solve.cpp).
 int stages_needed(Problem& problem, const std::vector<double>& x0);
+
+/// The targets of the first stage a run from the problem's coordinates takes, or none if it takes
+/// none. A start outside the limits its scene's targets set (an
+/// echinocyte's DDAD barrier at ΔA > βL ΔA0, reached from the discocyte's ΔA) is a fair start
+/// when it lies inside this first stage's: the run never evaluates it at the final targets' pure law.
+std::optional<energy::ModelParams> first_stage(Problem& problem, const Options& options);
 
 /// Runs the intermediate stages (targets between the start's values and the scene's, each stage
 /// to ‖∇U‖∞ ≤ 0.1 ε/µm: they only steer the path) and returns the final stage's start. Their
