@@ -66,6 +66,15 @@ TEST(ShapeClass, BiconcaveDiscIsADiscocyte) {
   }
 }
 
+// An oval outline is not a crenated one: the same disc stretched to 1.3 : 1 is still a discocyte.
+TEST(ShapeClass, OvalDiscIsNotCrenated) {
+  mesh::Surface s = biconcave_disc(4);
+  for (std::size_t i = 0; i < s.x.size(); i += 3) s.x[i] *= 1.3;
+  const auto c = classify(s);
+  EXPECT_LT(c.crenation, 0.05);
+  EXPECT_EQ(c.subclass, "D") << "crenation " << c.crenation;
+}
+
 TEST(ShapeClass, CupsAreStomatocytesAndDeeperCupsRankDeeper) {
   const auto shallow = classify(cup(4, 3.9, 1.5)), deep = classify(cup(4, 5.0, 4.0));
   EXPECT_EQ(shallow.family, "stomatocyte");

@@ -207,8 +207,23 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
       const int s = std::min(kSectors - 1, static_cast<int>((a + M_PI) / (2 * M_PI) * kSectors));
       outline[s] = std::max(outline[s], std::hypot(d.dot(e1), d.dot(e2)));
     }
-    const auto [lo, hi] = std::minmax_element(outline.begin(), outline.end());
+    // Crenation is scalloping, the outline's harmonics of order 3 and up: its mean, an off-centre
+    // shift (order 1) and an oval (order 2) are taken out first, so that an oval cup or disc does
+    // not read as crenated (a stomatocyte elongated to 1.3:1 did, at 0.12).
     const double mean = std::accumulate(outline.begin(), outline.end(), 0.0) / kSectors;
+    std::vector<double> scallops = outline;
+    for (int order = 1; order <= 2; ++order) {
+      double a = 0, b = 0;
+      for (int s = 0; s < kSectors; ++s) {
+        const double phi = order * (2 * M_PI * (s + 0.5) / kSectors - M_PI);
+        a += 2 * outline[s] * std::cos(phi) / kSectors, b += 2 * outline[s] * std::sin(phi) / kSectors;
+      }
+      for (int s = 0; s < kSectors; ++s) {
+        const double phi = order * (2 * M_PI * (s + 0.5) / kSectors - M_PI);
+        scallops[s] -= a * std::cos(phi) + b * std::sin(phi);
+      }
+    }
+    const auto [lo, hi] = std::minmax_element(scallops.begin(), scallops.end());
     c.crenation = mean > 0 ? (*hi - *lo) / mean : 0;
   }
 
