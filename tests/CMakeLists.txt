@@ -69,9 +69,10 @@ rbc_cli_test(run_interrupted "interrupted cleanly after" "${CMAKE_CURRENT_SOURCE
 rbc_cli_test(run_resumed "resumed: verlet energy equal" "${CMAKE_CURRENT_SOURCE_DIR}/check_resume.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of term 'spring' at element" "${RBC}|run|${C}/discocyte.toml|--set|model.references=uniform|--set|model.element_sizes=given|--set|model.l0=0.1|--out|${CMAKE_CURRENT_BINARY_DIR}/refused")
 # A start outside the final targets' DDAD limits (ΔA = 0.17 below βL ΔA0 = 0.27) is refused when the
-# run goes straight there, and accepted when its first target stage holds it (the budget stops it: exit 3).
+# run goes straight there, and staged by default (solver.target_stages = −1), its first stage holding
+# it (the budget stops it: exit 3).
 rbc_cli_refuses(run_start_outside_ade_limit "the start mesh is outside the limits of term 'ddad'" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|limits.beta_L=0.3|--set|targets.dA0=0.9|--set|solver.target_stages=0|--out|${CMAKE_CURRENT_BINARY_DIR}/ade_refused")
-rbc_cli_exits(run_start_inside_first_stage 3 "NOT CONVERGED \\(max_evaluations\\).*targets reached in 4 stages from V = [0-9.]+, ΔA = 0\\.17" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|limits.beta_L=0.3|--set|targets.dA0=0.9|--set|solver.target_stages=4|--set|solver.max_evaluations=400|--set|solver.stability=off|--out|${CMAKE_CURRENT_BINARY_DIR}/ade_staged")
+rbc_cli_exits(run_start_inside_first_stage 3 "NOT CONVERGED \\(max_evaluations\\).*targets reached in [0-9]+ stages from V = [0-9.]+, ΔA = 0\\.17" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|limits.beta_L=0.3|--set|targets.dA0=0.9|--set|solver.max_evaluations=400|--set|solver.stability=off|--out|${CMAKE_CURRENT_BINARY_DIR}/ade_staged")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 # The stretch: a level-3 discocyte pulled with 50 pN converges and reports both diameters.

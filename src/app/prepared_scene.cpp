@@ -24,13 +24,12 @@ void check_start(const PreparedScene& p) {
     solver::Problem problem(*p.model, p.meshes->start);
     if (const auto first = solver::first_stage(problem, p.scene.solver)) {
       e = energy::Model(ref.mesh, ref.x, *first, false).evaluate(p.meshes->start);
-      staged = " (and those of its first target stage)";
+      staged = ", at the targets and at its first target stage's";
     }
   }
   if (!e.feasible)
-    throw InputError(p.scene.source + ": the start mesh is outside the limits" + staged + " of term '" +
-                     e.violation.term + "'" +
-                     (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") +
+    throw InputError(p.scene.source + ": the start mesh is outside the limits of term '" + e.violation.term + "'" +
+                     (e.violation.element >= 0 ? " at element " + std::to_string(e.violation.element) : "") + staged +
                      ": δ = " + std::to_string(e.violation.delta) + " not in (" + std::to_string(e.violation.lower) +
                      ", " + std::to_string(e.violation.upper) + "); change the start (start.*) or the limits");
 }

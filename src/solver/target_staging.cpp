@@ -70,7 +70,8 @@ energy::ModelParams stage_params(const Problem& problem, const Measures& start, 
 
 int target_stages(Problem& problem, const Options& o) {
   if (o.target_stages >= 0) return o.target_stages;
-  if (distance_from_reference(problem, problem.x()) <= kNearReference) return 0;
+  const bool near = distance_from_reference(problem, problem.x()) <= kNearReference;
+  if (near && problem.model().with_continuation(false).evaluate(problem.x()).feasible) return 0;
   return stages_needed(problem, problem.x());
 }
 

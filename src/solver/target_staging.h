@@ -30,8 +30,8 @@ bool stages_targets(const Options& options);
 
 /// Stages for options.target_stages = −1: none if every vertex of the start lies within half a mean
 /// reference edge of the reference (after removing the centroid shift: the stress-free start,
-/// perturbed or not); else enough that no stage changes V by more than 15 % or an active ADE
-/// target (ΔA0, ΔA0′) by more than 25 %, counted from the start's own V, ΔA, ΔA′.
+/// perturbed or not) and inside the limits of the scene's targets; else enough that no stage changes V by more than 15
+/// % or an active ADE target (ΔA0, ΔA0′) by more than 25 %, counted from the start's own V, ΔA, ΔA′.
 int target_stages(Problem& problem, const Options& options);
 
 /// The stages the targets need from x0 (≤ 15 % in V, ≤ 25 % in ΔA0, ΔA0′ each), whatever the
