@@ -15,6 +15,7 @@ add_library(rbc_core STATIC
   geometry/totals.cpp
   geometry/hessians.cpp
   geometry/point_triangle.cpp
+  geometry/segment_segment.cpp
   analysis/shape_measures.cpp
   analysis/shape_class.cpp
   analysis/stretch_measures.cpp

@@ -1,4 +1,4 @@
-// Self-avoidance: the point–triangle distance, the contact term's gradient, its Gauss–Newton
+// Self-avoidance: the point–triangle and segment–segment distances, the contact term's gradient, its Gauss–Newton
 // blocks and its pair search, each against a route that does not use the code under test.
 #include <gtest/gtest.h>
 
@@ -10,6 +10,7 @@
 #include "energy/contact.h"
 #include "energy/gradient_check.h"
 #include "geometry/point_triangle.h"
+#include "geometry/segment_segment.h"
 #include "mesh/cgal_tools.h"
 #include "solver/solver.h"
 #include "support_dense_sink.h"
@@ -50,7 +51,49 @@ double distance(const double* p, const double* a, const double* b, const double*
   return std::hypot(p[0] - n.q[0], p[1] - n.q[1], p[2] - n.q[2]);
 }
 
+double segment_distance(const double* p0, const double* p1, const double* q0, const double* q1) {
+  const geometry::SegmentNearest n = geometry::nearest_points(p0, p1, q0, q1);
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) d2 += std::pow(p0[k] + n.s * (p1[k] - p0[k]) - q0[k] - n.t * (q1[k] - q0[k]), 2);
+  return std::sqrt(d2);
+}
+
 }  // namespace
+
+// Against the smallest distance over a fine grid of (s, t): never farther than a sample, and within
+// the grid's spacing of the best one; parallel and crossing segments included.
+TEST(NearestSegmentPoints, AreTheClosestPointsOfTheSegments) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    double p0[3], p1[3], q0[3], q1[3];
+    for (int k = 0; k < 3; ++k) p0[k] = u(rng), p1[k] = u(rng), q0[k] = u(rng), q1[k] = u(rng);
+    if (trial % 4 == 0)  // parallel: q1 − q0 along p1 − p0
+      for (int k = 0; k < 3; ++k) q1[k] = q0[k] + 0.7 * (p1[k] - p0[k]);
+    const geometry::SegmentNearest n = geometry::nearest_points(p0, p1, q0, q1);
+    EXPECT_GE(n.s, 0);
+    EXPECT_LE(n.s, 1);
+    EXPECT_GE(n.t, 0);
+    EXPECT_LE(n.t, 1);
+    double best = INFINITY;
+    const int steps = 400;
+    for (int i = 0; i <= steps; ++i)
+      for (int j = 0; j <= steps; ++j) {
+        const double s = static_cast<double>(i) / steps, t = static_cast<double>(j) / steps;
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += std::pow(p0[k] + s * (p1[k] - p0[k]) - q0[k] - t * (q1[k] - q0[k]), 2);
+        best = std::min(best, std::sqrt(d2));
+      }
+    const double d = segment_distance(p0, p1, q0, q1);
+    EXPECT_LE(d, best + 1e-12) << "trial " << trial;
+    EXPECT_GT(d, best - 1e-2);
+  }
+  const double a[3] = {-1, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, -1, 0.3}, d[3] = {0, 1, 0.3};
+  const geometry::SegmentNearest cross = geometry::nearest_points(a, b, c, d);
+  EXPECT_NEAR(cross.s, 0.5, 1e-15);
+  EXPECT_NEAR(cross.t, 0.5, 1e-15);
+  EXPECT_NEAR(segment_distance(a, b, c, d), 0.3, 1e-15);
+}
 
 // Against the smallest distance over a fine grid of barycentric points (a brute-force route): the
 // region logic gives the nearest point to within the grid's spacing, never farther than a sample.
@@ -86,15 +129,32 @@ TEST(Contact, GradientMatchesFiniteDifferencesAndTaylor) {
   model.evaluate(f.x);
   EXPECT_GT(term.pairs_in_range(model.geometry()), 100);
   const energy::GradientCheck c = energy::check_gradient(model, f.x, 0);
-  // 3.5e-6 measured, not 1e-9: the distance to a triangle is C¹ only where the nearest point moves
-  // from the inside to an edge or corner, and the 5-point stencil crosses such boundaries. A wrong
-  // gradient term is off by O(1).
-  EXPECT_LT(c.fd_rel_error, 2e-5);
+  // The check's 5-point stencil (step ~5e-5 µm) is off by 1.5e-3 here, from curvature, not from the
+  // gradient: between two nearly parallel edges of the two sheets the nearest points slide fast as
+  // the edges turn, and where one reaches an end d is C¹ only. Central differences with steps of
+  // 1e-6 µm agree to ~1e-8 (1e-4 µm: 3e-3, 1e-5: 2e-7), and the Taylor remainder falls as h².
+  // A wrong gradient term is off by O(1).
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> g(f.x.size());
+  model.evaluate(f.x, g);
+  for (int direction = 0; direction < 3; ++direction) {
+    std::vector<double> up = f.x, down = f.x;
+    double slope = 0;
+    const double h = 1e-6;
+    for (std::size_t i = 0; i < f.x.size(); ++i) {
+      const double d = u(rng);
+      up[i] += h * d, down[i] -= h * d, slope += g[i] * d;
+    }
+    const double fd = (model.evaluate(up).total - model.evaluate(down).total) / (2 * h);
+    EXPECT_NEAR(fd, slope, 1e-6 * std::abs(slope)) << "direction " << direction;
+  }
   EXPECT_NEAR(c.taylor_slope, 2.0, 0.1);
 }
 
 // The pairs the cell search finds are exactly the brute-force pairs (every vertex against every
-// face none of whose vertices is within two edges), and the energy is their sum of kc φ(d/δ); the
+// face none of whose vertices is within two edges, every edge against every edge whose ends are
+// more than two edges from its own), and the energy is their sum of kc φ(d/δ); the
 // Gauss–Newton blocks are 4 kc φ″/δ² ∇_a d ∇_a dᵀ on each pair's vertices, with ∇d by central
 // differences of the distance.
 TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
@@ -136,7 +196,42 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
       }
     }
   }
+  // Edge–edge pairs: every pair of edges whose four ends are more than two edges apart.
+  int edge_pairs = 0;
+  const auto& edges = m.edges();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::set<int> r1 = two_ring(m, edges[i].v1), r2 = two_ring(m, edges[i].v2);
+    for (std::size_t j = i + 1; j < edges.size(); ++j) {
+      const int ids[4] = {edges[i].v1, edges[i].v2, edges[j].v1, edges[j].v2};
+      if (r1.count(ids[2]) || r1.count(ids[3]) || r2.count(ids[2]) || r2.count(ids[3])) continue;
+      std::vector<double> y = f.x;
+      auto d_at = [&] { return segment_distance(&y[3 * ids[0]], &y[3 * ids[1]], &y[3 * ids[2]], &y[3 * ids[3]]); };
+      const double d = d_at();
+      if (d >= kRange) continue;
+      ++edge_pairs;
+      nearest = std::min(nearest, d);
+      const double s = d / kRange;
+      energy += p.kc * std::pow(1 - s, 3) / s;
+      const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
+      for (int a = 0; a < 4; ++a) {
+        double g[3];
+        for (int k = 0; k < 3; ++k) {
+          const double keep = y[3 * ids[a] + k], h = 1e-7;
+          y[3 * ids[a] + k] = keep + h;
+          const double up = d_at();
+          y[3 * ids[a] + k] = keep - h;
+          g[k] = (up - d_at()) / (2 * h);
+          y[3 * ids[a] + k] = keep;
+        }
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            expected[static_cast<std::size_t>(3 * ids[a] + r) * n + 3 * ids[a] + c] += w * g[r] * g[c];
+      }
+    }
+  }
   ASSERT_GT(pairs, 100);
+  ASSERT_GT(edge_pairs, 100);
+  pairs += edge_pairs;
   const energy::Evaluation e = model.evaluate(f.x);
   EXPECT_NEAR(e.total, energy, 1e-10 * energy);
   const auto& term = dynamic_cast<const energy::Contact&>(*model.terms()[0]);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "geometry/point_triangle.h"
+#include "geometry/segment_segment.h"
 
 namespace rbc::energy {
 namespace {
@@ -20,15 +21,15 @@ double d2phi(double s) {
   return 2 / (s * s * s) - 2;
 }
 
-// The faces binned by the cell of their centroid (counting sort: cell_begin/cell_faces), on a grid
-// whose cells are at least δ + reach wide, reach the largest centroid-to-corner distance: a face
-// within δ of a vertex then lies in the vertex's cell or one of its 26 neighbours. Cells are
-// widened if need be so that there are at most ~4 per face (a flat sheet in a large box).
-struct FaceGrid {
-  double origin[3], cell, reach;  // cell ≥ δ + reach (widened cells keep it)
+// Items (faces or edges) binned by the cell of their centre (a counting sort: cell_begin/items) on
+// a grid whose cells are at least `min_cell` wide: with min_cell = δ + the reaches of both sides of
+// a pair (centre-to-corner distances), an item within δ of a point or of another item lies in its
+// cell or one of the 26 neighbours. Cells are widened if need be so that there are at most ~4 per
+// item (a flat sheet in a large box).
+struct CellGrid {
+  double origin[3], cell;
   long dims[3];
-  std::vector<int> cell_begin, cell_faces;
-  std::vector<double> centroid;
+  std::vector<int> cell_begin, items;
 
   long key(long i, long j, long k) const { return (i * dims[1] + j) * dims[2] + k; }
   std::array<long, 3> cell_of(const double* p) const {
@@ -36,48 +37,65 @@ struct FaceGrid {
     for (int k = 0; k < 3; ++k) c[k] = std::clamp(static_cast<long>((p[k] - origin[k]) / cell), 0L, dims[k] - 1);
     return c;
   }
+  // Calls f(item) for every item in p's cell and its neighbours, in ascending order within a cell.
+  template <class F>
+  void near(const double* p, F&& f) const {
+    const std::array<long, 3> c = cell_of(p);
+    for (long i = std::max(0L, c[0] - 1); i <= std::min(dims[0] - 1, c[0] + 1); ++i)
+      for (long j = std::max(0L, c[1] - 1); j <= std::min(dims[1] - 1, c[1] + 1); ++j)
+        for (long k = std::max(0L, c[2] - 1); k <= std::min(dims[2] - 1, c[2] + 1); ++k) {
+          const long at = key(i, j, k);
+          for (int e = cell_begin[at]; e < cell_begin[at + 1]; ++e) f(items[e]);
+        }
+  }
 };
 
-FaceGrid face_grid(const mesh::TriMesh& m, std::span<const double> x, double range) {
-  FaceGrid grid;
-  double hi[3];
-  for (int k = 0; k < 3; ++k) grid.origin[k] = hi[k] = x[k];
-  for (int v = 0; v < m.num_vertices(); ++v)
-    for (int k = 0; k < 3; ++k)
-      grid.origin[k] = std::min(grid.origin[k], x[3 * v + k]), hi[k] = std::max(hi[k], x[3 * v + k]);
-  const int nf = m.num_faces();
-  grid.centroid.resize(3 * nf);
-  grid.reach = 0;
-  for (int t = 0; t < nf; ++t) {
-    const mesh::Face& f = m.faces()[t];
-    double* c = &grid.centroid[3 * t];
-    for (int k = 0; k < 3; ++k) c[k] = (x[3 * f[0] + k] + x[3 * f[1] + k] + x[3 * f[2] + k]) / 3;
-    for (int v : f) {
-      const double r0 = x[3 * v] - c[0], r1 = x[3 * v + 1] - c[1], r2 = x[3 * v + 2] - c[2];
-      grid.reach = std::max(grid.reach, r0 * r0 + r1 * r1 + r2 * r2);
-    }
-  }
-  grid.reach = std::sqrt(grid.reach);
-  grid.cell = range + grid.reach;
+CellGrid bin(const std::vector<double>& centre, double min_cell, const double lo[3], const double hi[3]) {
+  CellGrid grid;
+  const int n_items = static_cast<int>(centre.size() / 3);
+  for (int k = 0; k < 3; ++k) grid.origin[k] = lo[k];
+  grid.cell = min_cell;
   auto cells = [&] {
     long n = 1;
-    for (int k = 0; k < 3; ++k) n *= grid.dims[k] = static_cast<long>((hi[k] - grid.origin[k]) / grid.cell) + 1;
+    for (int k = 0; k < 3; ++k) n *= grid.dims[k] = static_cast<long>((hi[k] - lo[k]) / grid.cell) + 1;
     return n;
   };
-  while (cells() > 4L * nf + 64) grid.cell *= 1.25;
+  while (cells() > 4L * n_items + 64) grid.cell *= 1.25;
   const long n = cells();
   grid.cell_begin.assign(n + 1, 0);
-  std::vector<long> key_of(nf);
-  for (int t = 0; t < nf; ++t) {
-    const std::array<long, 3> c = grid.cell_of(&grid.centroid[3 * t]);
+  std::vector<long> key_of(n_items);
+  for (int t = 0; t < n_items; ++t) {
+    const std::array<long, 3> c = grid.cell_of(&centre[3 * t]);
     key_of[t] = grid.key(c[0], c[1], c[2]);
     ++grid.cell_begin[key_of[t] + 1];
   }
   for (long k = 0; k < n; ++k) grid.cell_begin[k + 1] += grid.cell_begin[k];
-  grid.cell_faces.resize(nf);
+  grid.items.resize(n_items);
   std::vector<int> fill(grid.cell_begin.begin(), grid.cell_begin.end() - 1);
-  for (int t = 0; t < nf; ++t) grid.cell_faces[fill[key_of[t]]++] = t;  // ascending t in each cell
+  for (int t = 0; t < n_items; ++t) grid.items[fill[key_of[t]]++] = t;
   return grid;
+}
+
+// The centres of a mesh's faces or edges (`corners` vertex ids each) and the largest distance from a
+// centre to one of its corners.
+template <int corners, class Corners>
+double centres(std::span<const double> x, int n_items, Corners corner, std::vector<double>& centre) {
+  centre.assign(3 * static_cast<std::size_t>(n_items), 0.0);
+  double reach = 0;
+  for (int t = 0; t < n_items; ++t) {
+    double* c = &centre[3 * t];
+    for (int i = 0; i < corners; ++i)
+      for (int k = 0; k < 3; ++k) c[k] += x[3 * corner(t, i) + k] / corners;
+    for (int i = 0; i < corners; ++i) {
+      const double* v = &x[3 * corner(t, i)];
+      reach = std::max(reach, std::pow(v[0] - c[0], 2) + std::pow(v[1] - c[1], 2) + std::pow(v[2] - c[2], 2));
+    }
+  }
+  return std::sqrt(reach);
+}
+
+double distance2(const double* a, const double* b) {
+  return std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2);
 }
 
 }  // namespace
@@ -104,35 +122,67 @@ template <class F>
 void Contact::for_each_pair(const Geometry& g, F&& f) const {
   const mesh::TriMesh& m = g.mesh();
   const std::span<const double> x = g.x();
-  const FaceGrid grid = face_grid(m, x, range_);
-  const double bound2 = (range_ + grid.reach) * (range_ + grid.reach);
-  std::vector<int> near(m.num_vertices(), -1);  // near[w] == v: w is within two edges of v
-  for (int v = 0; v < m.num_vertices(); ++v) {
+  const int nv = m.num_vertices();
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = x[k];
+  for (int v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], x[3 * v + k]), hi[k] = std::max(hi[k], x[3 * v + k]);
+  std::vector<int> near(nv, -1);  // near[w] == tag: w is within two edges of the tagged vertex or edge
+  auto mark = [&](int v, int tag) {
+    for (int k = ring_begin_[v]; k < ring_begin_[v + 1]; ++k) near[ring_[k]] = tag;
+  };
+  // The pair's distance d from the difference of its two nearest points; d ≥ δ is out of range.
+  auto offer = [&](Pair& pr, const double* from, const double* to) {
+    const double u[3] = {from[0] - to[0], from[1] - to[1], from[2] - to[2]};
+    pr.d = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (pr.d >= range_) return;
+    for (int k = 0; k < 3; ++k) pr.u[k] = pr.d > 0 ? u[k] / pr.d : 0;  // d = 0: touching, reported or skipped
+    f(pr);
+  };
+
+  // Vertex–face pairs. No point of a face is nearer than its centre less the reach: most candidates
+  // end there, before the ring test and the nearest point.
+  std::vector<double> centre;
+  const double face_reach = centres<3>(
+      x, m.num_faces(), [&](int t, int i) { return m.faces()[t][i]; }, centre);
+  const CellGrid faces = bin(centre, range_ + face_reach, lo, hi);
+  const double face_bound2 = std::pow(range_ + face_reach, 2);
+  for (int v = 0; v < nv; ++v) {
     const double* p = &x[3 * v];
-    const std::array<long, 3> c = grid.cell_of(p);
-    for (int k = ring_begin_[v]; k < ring_begin_[v + 1]; ++k) near[ring_[k]] = v;  // v's two-ring
-    for (long i = std::max(0L, c[0] - 1); i <= std::min(grid.dims[0] - 1, c[0] + 1); ++i)
-      for (long j = std::max(0L, c[1] - 1); j <= std::min(grid.dims[1] - 1, c[1] + 1); ++j)
-        for (long k = std::max(0L, c[2] - 1); k <= std::min(grid.dims[2] - 1, c[2] + 1); ++k) {
-          const long key = grid.key(i, j, k);
-          for (int e = grid.cell_begin[key]; e < grid.cell_begin[key + 1]; ++e) {
-            const int t = grid.cell_faces[e];
-            // No point of the face is nearer than its centroid less the reach: most candidates
-            // end here, before the ring test and the nearest point.
-            const double* ct = &grid.centroid[3 * t];
-            const double c0 = p[0] - ct[0], c1 = p[1] - ct[1], c2 = p[2] - ct[2];
-            if (c0 * c0 + c1 * c1 + c2 * c2 >= bound2) continue;
-            const mesh::Face& face = m.faces()[t];
-            if (near[face[0]] == v || near[face[1]] == v || near[face[2]] == v) continue;
-            const geometry::Nearest n = geometry::nearest_point(p, &x[3 * face[0]], &x[3 * face[1]], &x[3 * face[2]]);
-            const double u[3] = {p[0] - n.q[0], p[1] - n.q[1], p[2] - n.q[2]};
-            const double d = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-            if (d >= range_) continue;
-            double unit[3] = {0, 0, 0};  // d = 0: touching, which the callers report or skip
-            if (d > 0) unit[0] = u[0] / d, unit[1] = u[1] / d, unit[2] = u[2] / d;
-            f(v, t, d, n.beta, unit);
-          }
-        }
+    mark(v, v);
+    faces.near(p, [&](int t) {
+      if (distance2(p, &centre[3 * t]) >= face_bound2) return;
+      const mesh::Face& face = m.faces()[t];
+      if (near[face[0]] == v || near[face[1]] == v || near[face[2]] == v) return;
+      const geometry::Nearest n = geometry::nearest_point(p, &x[3 * face[0]], &x[3 * face[1]], &x[3 * face[2]]);
+      Pair pr{{v, face[0], face[1], face[2]}, {1, -n.beta[0], -n.beta[1], -n.beta[2]}, 0, {}};
+      offer(pr, p, n.q);
+    });
+  }
+
+  // Edge–edge pairs, each once (the second edge's index larger), the second edge's ends more than
+  // two edges from both of the first's.
+  std::fill(near.begin(), near.end(), -1);
+  const auto& edges = m.edges();
+  const int ne = m.num_edges();
+  const double edge_reach = centres<2>(
+      x, ne, [&](int e, int i) { return i == 0 ? edges[e].v1 : edges[e].v2; }, centre);
+  const CellGrid grid = bin(centre, range_ + 2 * edge_reach, lo, hi);
+  const double edge_bound2 = std::pow(range_ + 2 * edge_reach, 2);
+  for (int e = 0; e < ne; ++e) {
+    const mesh::Edge& a = edges[e];
+    mark(a.v1, e), mark(a.v2, e);
+    grid.near(&centre[3 * e], [&](int o) {
+      if (o <= e || distance2(&centre[3 * e], &centre[3 * o]) >= edge_bound2) return;
+      const mesh::Edge& b = edges[o];
+      if (near[b.v1] == e || near[b.v2] == e) return;
+      const double *p0 = &x[3 * a.v1], *p1 = &x[3 * a.v2], *q0 = &x[3 * b.v1], *q1 = &x[3 * b.v2];
+      const geometry::SegmentNearest n = geometry::nearest_points(p0, p1, q0, q1);
+      double from[3], to[3];
+      for (int k = 0; k < 3; ++k) from[k] = p0[k] + n.s * (p1[k] - p0[k]), to[k] = q0[k] + n.t * (q1[k] - q0[k]);
+      Pair pr{{a.v1, a.v2, b.v1, b.v2}, {1 - n.s, n.s, n.t - 1, -n.t}, 0, {}};
+      offer(pr, from, to);
+    });
   }
 }
 
@@ -140,49 +190,43 @@ double Contact::evaluate(const Geometry& g, Adjoint* adj, Violation* violation) 
   double energy = 0;
   bool touching = false;
   nearest_ = range_;
-  for_each_pair(g, [&](int v, int t, double d, const double* beta, const double* u) {
-    nearest_ = std::min(nearest_, d);
-    if (d == 0) {
+  for_each_pair(g, [&](const Pair& pr) {
+    nearest_ = std::min(nearest_, pr.d);
+    if (pr.d == 0) {
       touching = true;
-      if (violation) *violation = Violation{"contact", v, 0, 0, range_};
+      if (violation) *violation = Violation{"contact", pr.vertex[0], 0, 0, range_};
       return;
     }
-    const double s = d / range_;
+    const double s = pr.d / range_;
     energy += kc_ * phi(s);
     if (!adj) return;
     const double du = kc_ * dphi(s) / range_;
-    const mesh::Face& f = g.mesh().faces()[t];
-    for (int k = 0; k < 3; ++k) {
-      adj->dx[3 * v + k] += du * u[k];
-      for (int i = 0; i < 3; ++i) adj->dx[3 * f[i] + k] -= du * beta[i] * u[k];
-    }
+    for (int a = 0; a < 4; ++a)
+      for (int k = 0; k < 3; ++k) adj->dx[3 * pr.vertex[a] + k] += du * pr.weight[a] * pr.u[k];
   });
   nearest_at_.assign(g.x().begin(), g.x().end());
   return touching ? INFINITY : energy;
 }
 
 void Contact::gauss_newton(const Geometry& g, BlockSink& out) const {
-  for_each_pair(g, [&](int v, int t, double d, const double* beta, const double* u) {
-    if (d == 0) return;
-    const double w = 4 * kc_ * d2phi(d / range_) / (range_ * range_);
-    const mesh::Face& f = g.mesh().faces()[t];
-    const int vertex[4] = {v, f[0], f[1], f[2]};
-    const double scale[4] = {1, -beta[0], -beta[1], -beta[2]};
+  for_each_pair(g, [&](const Pair& pr) {
+    if (pr.d == 0) return;
+    const double w = 4 * kc_ * d2phi(pr.d / range_) / (range_ * range_);
     for (int a = 0; a < 4; ++a) {
       double block[9];
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) block[3 * r + c] = w * scale[a] * scale[a] * u[r] * u[c];
-      out.add(vertex[a], vertex[a], block);
+        for (int c = 0; c < 3; ++c) block[3 * r + c] = w * pr.weight[a] * pr.weight[a] * pr.u[r] * pr.u[c];
+      out.add(pr.vertex[a], pr.vertex[a], block);
     }
   });
 }
 
 void Contact::vertex_energies(const Geometry& g, std::vector<double>& pv) const {
-  for_each_pair(g, [&](int v, int t, double d, const double* beta, const double*) {
-    if (d == 0) return;
-    const double u = kc_ * phi(d / range_);
-    pv[v] += u / 2;
-    for (int i = 0; i < 3; ++i) pv[g.mesh().faces()[t][i]] += beta[i] * u / 2;
+  // Half to each side, shared by the weights' sizes (they sum to 1 on either side).
+  for_each_pair(g, [&](const Pair& pr) {
+    if (pr.d == 0) return;
+    const double u = kc_ * phi(pr.d / range_);
+    for (int a = 0; a < 4; ++a) pv[pr.vertex[a]] += std::abs(pr.weight[a]) * u / 2;
   });
 }
 
@@ -190,7 +234,7 @@ double Contact::step_bound(const Geometry& g) const {
   // lbfgs asks at the point it has just evaluated: the search is not run twice there.
   if (!std::equal(g.x().begin(), g.x().end(), nearest_at_.begin(), nearest_at_.end())) {
     nearest_ = range_;
-    for_each_pair(g, [this](int, int, double d, const double*, const double*) { nearest_ = std::min(nearest_, d); });
+    for_each_pair(g, [this](const Pair& pr) { nearest_ = std::min(nearest_, pr.d); });
     nearest_at_.assign(g.x().begin(), g.x().end());
   }
   return 0.45 * nearest_;
@@ -198,7 +242,7 @@ double Contact::step_bound(const Geometry& g) const {
 
 int Contact::pairs_in_range(const Geometry& g) const {
   int n = 0;
-  for_each_pair(g, [&n](int, int, double, const double*, const double*) { ++n; });
+  for_each_pair(g, [&n](const Pair&) { ++n; });
   return n;
 }
 

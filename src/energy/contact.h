@@ -1,11 +1,13 @@
 #pragma once
-// Self-avoidance (terms.contact, off unless a scene names it): a short-range repulsion between a
-// vertex and every face of another part of the membrane, U = Σ_(v,t) kc φ(d_vt/δ) over the pairs
-// closer than δ, with d_vt the distance from x_v to triangle t and φ(s) = (1 − s)³/s. φ and its
-// first two derivatives vanish at s = 1, so the term switches on smoothly (C²); it grows as 1/s
-// towards contact, so a minimiser cannot push one sheet through another. A face is "another part"
-// when none of its vertices is within two edges of v: on a smooth surface those are at least
-// ~3 edge lengths away along the membrane, far beyond δ (docs/model.md §14).
+// Self-avoidance (terms.contact, off unless a scene names it): a short-range repulsion between
+// the parts of the membrane that are not neighbours on the mesh, U = Σ kc φ(d/δ) over the pairs
+// closer than δ: a vertex and a face (d from the vertex to the triangle) and two edges (d between
+// the segments), φ(s) = (1 − s)³/s. Two triangles can only begin to cross where a vertex meets a
+// face or an edge meets an edge, so both kinds are needed. φ and its first two derivatives vanish
+// at s = 1, so the term switches on smoothly (C²); it grows as 1/s towards contact. A face or edge
+// is "another part" when none of its vertices is within two edges of the vertex (of either end of
+// the edge): on a smooth surface those are at least ~3 edge lengths away, far beyond δ
+// (docs/model.md §14).
 #include <vector>
 
 #include "energy/term.h"
@@ -29,13 +31,21 @@ class Contact final : public Term {
   void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const override;
   /// 0.45 × the smallest pair distance (δ when none is in range): the distance of a pair changes by
   /// at most twice the largest vertex displacement, so no pair reaches d = 0 within such a step.
-  /// A barrier alone does not stop a pushed sheet: steps jumped it (S III, 20 crossings).
+  /// A barrier alone does not stop a pushed sheet: steps jumped it (S III, 20 crossings); with
+  /// vertex–face pairs alone, edges went through each other (3–55 crossings on the S IV map).
   double step_bound(const Geometry& g) const override;
   /// Pairs closer than δ at the geometry's coordinates.
   int pairs_in_range(const Geometry& g) const;
 
  private:
-  // Calls f(v, t, d, beta, u) for every pair in range, u = (x_v − q)/d the unit separation.
+  // A vertex and a face, or two edges, closer than δ: d = |Σ_a weight_a x_(vertex_a)|, the
+  // difference of the two nearest points, u its direction, so ∂d/∂x_(vertex_a) = weight_a u.
+  struct Pair {
+    int vertex[4];
+    double weight[4];  // vertex–face: 1, −β; edge–edge: 1 − s, s, −(1 − t), −t
+    double d, u[3];
+  };
+  // Calls f(pair) for every pair in range.
   template <class F>
   void for_each_pair(const Geometry& g, F&& f) const;
   double kc_, range_;
