@@ -48,6 +48,28 @@ struct CellGrid {
           for (int e = cell_begin[at]; e < cell_begin[at + 1]; ++e) f(items[e]);
         }
   }
+  // Calls f(a, b) once for every two items in one cell or in neighbouring cells: each cell with
+  // itself (b after a in it) and with the 13 of its neighbours that come after it, calls for one a
+  // consecutive.
+  template <class F>
+  void each_pair(F&& f) const {
+    for (long i = 0; i < dims[0]; ++i)
+      for (long j = 0; j < dims[1]; ++j)
+        for (long k = 0; k < dims[2]; ++k) {
+          const long at = key(i, j, k);
+          for (int e = cell_begin[at]; e < cell_begin[at + 1]; ++e) {
+            for (int o = e + 1; o < cell_begin[at + 1]; ++o) f(items[e], items[o]);
+            for (long di = 0; di <= 1; ++di)
+              for (long dj = di ? -1 : 0; dj <= 1; ++dj)
+                for (long dk = di || dj ? -1 : 1; dk <= 1; ++dk) {
+                  const long ni = i + di, nj = j + dj, nk = k + dk;
+                  if (nj < 0 || nk < 0 || ni >= dims[0] || nj >= dims[1] || nk >= dims[2]) continue;
+                  const long next = key(ni, nj, nk);
+                  for (int o = cell_begin[next]; o < cell_begin[next + 1]; ++o) f(items[e], items[o]);
+                }
+          }
+        }
+  }
 };
 
 CellGrid bin(const std::vector<double>& centre, double min_cell, const double lo[3], const double hi[3]) {
@@ -76,26 +98,31 @@ CellGrid bin(const std::vector<double>& centre, double min_cell, const double lo
   return grid;
 }
 
-// The centres of a mesh's faces or edges (`corners` vertex ids each) and the largest distance from a
-// centre to one of its corners.
+// The centres of a mesh's faces or edges (`corners` vertex ids each) and each one's reach, the
+// largest distance from its centre to one of its corners; returns the largest reach.
 template <int corners, class Corners>
-double centres(std::span<const double> x, int n_items, Corners corner, std::vector<double>& centre) {
+double centres(std::span<const double> x, int n_items, Corners corner, std::vector<double>& centre,
+               std::vector<double>& reach) {
   centre.assign(3 * static_cast<std::size_t>(n_items), 0.0);
-  double reach = 0;
+  reach.assign(n_items, 0.0);
+  double largest = 0;
   for (int t = 0; t < n_items; ++t) {
     double* c = &centre[3 * t];
     for (int i = 0; i < corners; ++i)
       for (int k = 0; k < 3; ++k) c[k] += x[3 * corner(t, i) + k] / corners;
+    double r2 = 0;
     for (int i = 0; i < corners; ++i) {
       const double* v = &x[3 * corner(t, i)];
-      reach = std::max(reach, std::pow(v[0] - c[0], 2) + std::pow(v[1] - c[1], 2) + std::pow(v[2] - c[2], 2));
+      r2 = std::max(r2, (v[0] - c[0]) * (v[0] - c[0]) + (v[1] - c[1]) * (v[1] - c[1]) + (v[2] - c[2]) * (v[2] - c[2]));
     }
+    reach[t] = std::sqrt(r2);
+    largest = std::max(largest, reach[t]);
   }
-  return std::sqrt(reach);
+  return largest;
 }
 
 double distance2(const double* a, const double* b) {
-  return std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2);
+  return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
 }
 
 }  // namespace
@@ -140,18 +167,17 @@ void Contact::for_each_pair(const Geometry& g, F&& f) const {
     f(pr);
   };
 
-  // Vertex–face pairs. No point of a face is nearer than its centre less the reach: most candidates
+  // Vertex–face pairs. No point of a face is nearer than its centre less its reach: most candidates
   // end there, before the ring test and the nearest point.
-  std::vector<double> centre;
+  std::vector<double> centre, reach;
   const double face_reach = centres<3>(
-      x, m.num_faces(), [&](int t, int i) { return m.faces()[t][i]; }, centre);
+      x, m.num_faces(), [&](int t, int i) { return m.faces()[t][i]; }, centre, reach);
   const CellGrid faces = bin(centre, range_ + face_reach, lo, hi);
-  const double face_bound2 = std::pow(range_ + face_reach, 2);
   for (int v = 0; v < nv; ++v) {
     const double* p = &x[3 * v];
     mark(v, v);
     faces.near(p, [&](int t) {
-      if (distance2(p, &centre[3 * t]) >= face_bound2) return;
+      if (distance2(p, &centre[3 * t]) >= (range_ + reach[t]) * (range_ + reach[t])) return;
       const mesh::Face& face = m.faces()[t];
       if (near[face[0]] == v || near[face[1]] == v || near[face[2]] == v) return;
       const geometry::Nearest n = geometry::nearest_point(p, &x[3 * face[0]], &x[3 * face[1]], &x[3 * face[2]]);
@@ -160,30 +186,24 @@ void Contact::for_each_pair(const Geometry& g, F&& f) const {
     });
   }
 
-  // Edge–edge pairs, each once (the second edge's index larger), the second edge's ends more than
-  // two edges from both of the first's.
+  // Edge–edge pairs, each once, the second edge's ends more than two edges from both of the first's.
   std::fill(near.begin(), near.end(), -1);
   const auto& edges = m.edges();
-  const int ne = m.num_edges();
   const double edge_reach = centres<2>(
-      x, ne, [&](int e, int i) { return i == 0 ? edges[e].v1 : edges[e].v2; }, centre);
-  const CellGrid grid = bin(centre, range_ + 2 * edge_reach, lo, hi);
-  const double edge_bound2 = std::pow(range_ + 2 * edge_reach, 2);
-  for (int e = 0; e < ne; ++e) {
-    const mesh::Edge& a = edges[e];
-    mark(a.v1, e), mark(a.v2, e);
-    grid.near(&centre[3 * e], [&](int o) {
-      if (o <= e || distance2(&centre[3 * e], &centre[3 * o]) >= edge_bound2) return;
-      const mesh::Edge& b = edges[o];
-      if (near[b.v1] == e || near[b.v2] == e) return;
-      const double *p0 = &x[3 * a.v1], *p1 = &x[3 * a.v2], *q0 = &x[3 * b.v1], *q1 = &x[3 * b.v2];
-      const geometry::SegmentNearest n = geometry::nearest_points(p0, p1, q0, q1);
-      double from[3], to[3];
-      for (int k = 0; k < 3; ++k) from[k] = p0[k] + n.s * (p1[k] - p0[k]), to[k] = q0[k] + n.t * (q1[k] - q0[k]);
-      Pair pr{{a.v1, a.v2, b.v1, b.v2}, {1 - n.s, n.s, n.t - 1, -n.t}, 0, {}};
-      offer(pr, from, to);
-    });
-  }
+      x, m.num_edges(), [&](int e, int i) { return i == 0 ? edges[e].v1 : edges[e].v2; }, centre, reach);
+  bin(centre, range_ + 2 * edge_reach, lo, hi).each_pair([&](int e, int o) {
+    const double bound = range_ + reach[e] + reach[o];
+    if (distance2(&centre[3 * e], &centre[3 * o]) >= bound * bound) return;
+    const mesh::Edge &a = edges[e], &b = edges[o];
+    if (near[a.v1] != e) mark(a.v1, e), mark(a.v2, e);  // once per first edge: its calls come together
+    if (near[b.v1] == e || near[b.v2] == e) return;
+    const double *p0 = &x[3 * a.v1], *p1 = &x[3 * a.v2], *q0 = &x[3 * b.v1], *q1 = &x[3 * b.v2];
+    const geometry::SegmentNearest n = geometry::nearest_points(p0, p1, q0, q1);
+    double from[3], to[3];
+    for (int k = 0; k < 3; ++k) from[k] = p0[k] + n.s * (p1[k] - p0[k]), to[k] = q0[k] + n.t * (q1[k] - q0[k]);
+    Pair pr{{a.v1, a.v2, b.v1, b.v2}, {1 - n.s, n.s, n.t - 1, -n.t}, 0, {}};
+    offer(pr, from, to);
+  });
 }
 
 double Contact::evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const {
