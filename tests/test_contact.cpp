@@ -165,68 +165,52 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
   const int n = model.dimension();
   std::vector<double> expected(static_cast<std::size_t>(n) * n, 0.0);
   double energy = 0, nearest = kRange;
-  int pairs = 0;
+  // One pair's share of the energy and the blocks, if in range; distance_of(y) is its d at y.
+  auto expect_pair = [&](const int(&ids)[4], auto distance_of) {
+    std::vector<double> y = f.x;
+    const double d = distance_of(y);
+    if (d >= kRange) return false;
+    nearest = std::min(nearest, d);
+    const double s = d / kRange;
+    energy += p.kc * std::pow(1 - s, 3) / s;
+    const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
+    for (int a = 0; a < 4; ++a) {
+      double g[3];
+      for (int k = 0; k < 3; ++k) {
+        const double keep = y[3 * ids[a] + k], h = 1e-7;
+        y[3 * ids[a] + k] = keep + h;
+        const double up = distance_of(y);
+        y[3 * ids[a] + k] = keep - h;
+        g[k] = (up - distance_of(y)) / (2 * h);
+        y[3 * ids[a] + k] = keep;
+      }
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          expected[static_cast<std::size_t>(3 * ids[a] + r) * n + 3 * ids[a] + c] += w * g[r] * g[c];
+    }
+    return true;
+  };
+  int pairs = 0, edge_pairs = 0;
   for (int v = 0; v < m.num_vertices(); ++v) {
     const std::set<int> near = two_ring(m, v);
     for (const mesh::Face& t : m.faces()) {
       if (near.count(t[0]) || near.count(t[1]) || near.count(t[2])) continue;
       const int ids[4] = {v, t[0], t[1], t[2]};
-      std::vector<double> y = f.x;
-      auto d_at = [&] { return distance(&y[3 * v], &y[3 * t[0]], &y[3 * t[1]], &y[3 * t[2]]); };
-      const double d = d_at();
-      if (d >= kRange) continue;
-      ++pairs;
-      nearest = std::min(nearest, d);
-      const double s = d / kRange;
-      energy += p.kc * std::pow(1 - s, 3) / s;
-      const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
-      for (int a = 0; a < 4; ++a) {
-        double g[3];
-        for (int k = 0; k < 3; ++k) {
-          const double keep = y[3 * ids[a] + k], h = 1e-7;
-          y[3 * ids[a] + k] = keep + h;
-          const double up = d_at();
-          y[3 * ids[a] + k] = keep - h;
-          g[k] = (up - d_at()) / (2 * h);
-          y[3 * ids[a] + k] = keep;
-        }
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-            expected[static_cast<std::size_t>(3 * ids[a] + r) * n + 3 * ids[a] + c] += w * g[r] * g[c];
-      }
+      pairs += expect_pair(ids, [&](const std::vector<double>& y) {
+        return distance(&y[3 * v], &y[3 * t[0]], &y[3 * t[1]], &y[3 * t[2]]);
+      });
     }
   }
   // Edge–edge pairs: every pair of edges whose four ends are more than two edges apart.
-  int edge_pairs = 0;
   const auto& edges = m.edges();
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const std::set<int> r1 = two_ring(m, edges[i].v1), r2 = two_ring(m, edges[i].v2);
     for (std::size_t j = i + 1; j < edges.size(); ++j) {
       const int ids[4] = {edges[i].v1, edges[i].v2, edges[j].v1, edges[j].v2};
       if (r1.count(ids[2]) || r1.count(ids[3]) || r2.count(ids[2]) || r2.count(ids[3])) continue;
-      std::vector<double> y = f.x;
-      auto d_at = [&] { return segment_distance(&y[3 * ids[0]], &y[3 * ids[1]], &y[3 * ids[2]], &y[3 * ids[3]]); };
-      const double d = d_at();
-      if (d >= kRange) continue;
-      ++edge_pairs;
-      nearest = std::min(nearest, d);
-      const double s = d / kRange;
-      energy += p.kc * std::pow(1 - s, 3) / s;
-      const double w = 4 * p.kc * (2 / (s * s * s) - 2) / (kRange * kRange);
-      for (int a = 0; a < 4; ++a) {
-        double g[3];
-        for (int k = 0; k < 3; ++k) {
-          const double keep = y[3 * ids[a] + k], h = 1e-7;
-          y[3 * ids[a] + k] = keep + h;
-          const double up = d_at();
-          y[3 * ids[a] + k] = keep - h;
-          g[k] = (up - d_at()) / (2 * h);
-          y[3 * ids[a] + k] = keep;
-        }
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-            expected[static_cast<std::size_t>(3 * ids[a] + r) * n + 3 * ids[a] + c] += w * g[r] * g[c];
-      }
+      edge_pairs += expect_pair(ids, [&](const std::vector<double>& y) {
+        return segment_distance(&y[3 * ids[0]], &y[3 * ids[1]], &y[3 * ids[2]], &y[3 * ids[3]]);
+      });
     }
   }
   ASSERT_GT(pairs, 100);
