@@ -103,6 +103,9 @@ rbc_cli_refuses(run_multilevel_cup "solver.multilevel needs a mesh generated on 
 rbc_cli_test(threads "thread choices recorded" "${CMAKE_CURRENT_SOURCE_DIR}/check_threads.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 
+# Two SDE stage configs cold as shipped (level 4): the sphero-echinocyte, and S III with self-avoidance.
+rbc_cli_test(sde_stage_e4 "stage E IV: converged, classified E IV, no crossing face pair" "${CMAKE_CURRENT_SOURCE_DIR}/check_sde_stage.sh|${RBC}|${C}/sde/E4.toml|E IV")
+rbc_cli_test(sde_stage_s3 "stage S III: converged, classified S III, no crossing face pair" "${CMAKE_CURRENT_SOURCE_DIR}/check_sde_stage.sh|${RBC}|${C}/sde/S3.toml|S III")
 # Short cases of the extremes matrix (tools/studies/extremes), under their own label.
 rbc_cli_exits(extremes.short 0 "14 cases ended as required" "${CMAKE_CURRENT_SOURCE_DIR}/check_extremes_short.sh|${RBC}|${C}/discocyte.toml")
 set_tests_properties(cli.extremes.short PROPERTIES LABELS "extremes")

@@ -1,0 +1,20 @@
+#!/bin/sh
+# An SDE stage config, cold as shipped (level 4): it must converge (exit 0), end in its intended
+# class by the classifier, and not cross itself. The classes were judged by eye on these states
+# (configs/sde/README.md); the test keeps the configs and the model from drifting apart.
+# Usage: check_sde_stage.sh RBCSHAPE CONFIG "CLASS"   e.g. … configs/sde/E4.toml "E IV"
+set -eu
+exe="$1"; scene="$2"; want="$3"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$exe" run "$scene" --quiet --no-plot --set solver.stability=off --out "$out/run"
+"$exe" classify "$out/run/final.ply" > "$out/class.txt"
+grep -q "($want)" "$out/class.txt" || { echo "expected class $want, got: $(head -1 "$out/class.txt")"; exit 1; }
+/usr/bin/python3 - "$out/run/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["converged"], s["stop_reason"]
+assert s["self_intersections"] == 0, s["self_intersections"]
+assert s["worst_limit"]["fraction"] < 0.98, s["worst_limit"]
+PY
+echo "stage $want: converged, classified $want, no crossing face pair"
