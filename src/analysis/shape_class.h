@@ -24,7 +24,7 @@ struct ShapeClass {
   bool opposite_dimples = false;  // the two largest concave regions face opposite ways
   double cup_depth = 0;           // deepest concave point below the rim, / height along the cup axis (0 if no cup)
   double cup_opening = 0;         // widest concave point from the axis, / widest point of the cell
-  double crenation = 0;           // (max − min)/mean of the outline radius over 24 azimuth sectors, orders 1–2 removed
+  double crenation = 0;           // (max − min)/mean outline radius, 24 sectors, orders 1–2 removed
   double asphericity = 0;         // Eq. 31 (gyration), 0 for a sphere
   double reduced_volume = 0;
   double h_max = 0, h_min = 0;  // extreme dimensionless vertex mean curvatures (before smoothing)
