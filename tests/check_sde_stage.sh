@@ -8,11 +8,10 @@ exe="$1"; scene="$2"; want="$3"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$exe" run "$scene" --quiet --no-plot --set solver.stability=off --out "$out/run"
-"$exe" classify "$out/run/final.ply" > "$out/class.txt"
-grep -q "($want)" "$out/class.txt" || { echo "expected class $want, got: $(head -1 "$out/class.txt")"; exit 1; }
-/usr/bin/python3 - "$out/run/summary.json" <<'PY'
+/usr/bin/python3 - "$out/run/summary.json" "$want" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
+assert s["shape"]["subclass"] == sys.argv[2], f"expected class {sys.argv[2]}, got {s['shape']['subclass']}"
 assert s["converged"], s["stop_reason"]
 assert s["self_intersections"] == 0, s["self_intersections"]
 assert s["worst_limit"]["fraction"] < 0.98, s["worst_limit"]

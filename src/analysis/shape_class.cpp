@@ -212,16 +212,15 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
     // not read as crenated (a stomatocyte elongated to 1.3:1 did, at 0.12).
     const double mean = std::accumulate(outline.begin(), outline.end(), 0.0) / kSectors;
     std::vector<double> scallops = outline;
+    auto azimuth = [](int s) { return 2 * M_PI * (s + 0.5) / kSectors - M_PI; };  // sector s's centre
     for (int order = 1; order <= 2; ++order) {
       double a = 0, b = 0;
       for (int s = 0; s < kSectors; ++s) {
-        const double phi = order * (2 * M_PI * (s + 0.5) / kSectors - M_PI);
-        a += 2 * outline[s] * std::cos(phi) / kSectors, b += 2 * outline[s] * std::sin(phi) / kSectors;
+        a += 2 * outline[s] * std::cos(order * azimuth(s)) / kSectors;
+        b += 2 * outline[s] * std::sin(order * azimuth(s)) / kSectors;
       }
-      for (int s = 0; s < kSectors; ++s) {
-        const double phi = order * (2 * M_PI * (s + 0.5) / kSectors - M_PI);
-        scallops[s] -= a * std::cos(phi) + b * std::sin(phi);
-      }
+      for (int s = 0; s < kSectors; ++s)
+        scallops[s] -= a * std::cos(order * azimuth(s)) + b * std::sin(order * azimuth(s));
     }
     const auto [lo, hi] = std::minmax_element(scallops.begin(), scallops.end());
     c.crenation = mean > 0 ? (*hi - *lo) / mean : 0;

@@ -28,10 +28,11 @@ namespace rbc::solver {
 /// Whether the method approaches its targets in stages: lbfgs, and Ipopt's warm phase.
 bool stages_targets(const Options& options);
 
-/// Stages for options.target_stages = −1: none if every vertex of the start lies within half a mean
-/// reference edge of the reference (after removing the centroid shift: the stress-free start,
-/// perturbed or not) and inside the limits of the scene's targets; else enough that no stage changes V by more than 15
-/// % or an active ADE target (ΔA0, ΔA0′) by more than 25 %, counted from the start's own V, ΔA, ΔA′.
+/// Stages for options.target_stages = −1: none if the start lies inside the limits of the scene's
+/// targets and every vertex of it within half a mean reference edge of the reference (after
+/// removing the centroid shift: the stress-free start, perturbed or not); else enough that no
+/// stage changes V by more than 15 % or an active ADE target (ΔA0, ΔA0′) by more than 25 %, counted
+/// from the start's own V, ΔA, ΔA′.
 int target_stages(Problem& problem, const Options& options);
 
 /// The stages the targets need from x0 (≤ 15 % in V, ≤ 25 % in ΔA0, ΔA0′ each), whatever the
@@ -39,9 +40,9 @@ int target_stages(Problem& problem, const Options& options);
 int stages_needed(Problem& problem, const std::vector<double>& x0);
 
 /// The targets of the first stage a run from the problem's coordinates takes, or none if it takes
-/// none. A start outside the limits its scene's targets set (an
-/// echinocyte's DDAD barrier at ΔA > βL ΔA0, reached from the discocyte's ΔA) is a fair start
-/// when it lies inside this first stage's: the run never evaluates it at the final targets' pure law.
+/// none. A start outside the limits its scene's targets set (an echinocyte's DDAD barrier at
+/// ΔA > βL ΔA0, reached from the discocyte's ΔA) is a fair start when it lies inside this first
+/// stage's: the run never evaluates it at the final targets' pure law.
 std::optional<energy::ModelParams> first_stage(Problem& problem, const Options& options);
 
 /// Runs the intermediate stages (targets between the start's values and the scene's, each stage
