@@ -282,7 +282,7 @@ TEST(SparseFactor, SolvesLikeADenseCholeskyAndRefusesAnIndefiniteMatrix) {
   Eigen::MatrixXd B(n, 3);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < 3; ++j) B(i, j) = std::cos(0.7 * i + j);
-  for (auto storage : {solver::SparseFactor::Storage::Supernodal, solver::SparseFactor::Storage::Simplicial})
+  for (auto storage : {solver::SparseFactor::Storage::Supernodal, solver::SparseFactor::Storage::Compact})
     for (int block : {1, 3}) {
       solver::SparseFactor f(storage, block);
       for (double seed : {0.3, 1.7}) {
@@ -299,19 +299,23 @@ TEST(SparseFactor, SolvesLikeADenseCholeskyAndRefusesAnIndefiniteMatrix) {
 }
 
 // A factor of several MB, whose blocks CHOLMOD maps on their own (solver/cholmod_allocator.h):
-// refactorised and solved twice, the residual stays at rounding.
+// refactorised and solved twice, the residual stays at rounding. Compact storage is supernodal
+// at this size, so the second factorisation gathers its values into the first one's compact copy.
 TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
   const int nv = 40000, n = 3 * nv;
   Eigen::MatrixXd B(n, 3);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < 3; ++j) B(i, j) = std::sin(0.3 * i - j);
-  solver::SparseFactor f(solver::SparseFactor::Storage::Supernodal, 3);
-  for (double seed : {0.3, 1.7}) {
-    const Eigen::SparseMatrix<double> K = block_ring(nv, 0.5, seed);
-    ASSERT_TRUE(f.factorize(K));
-    const Eigen::MatrixXd X = f.solve(B);
-    const Eigen::MatrixXd R = K.selfadjointView<Eigen::Lower>() * X - B;
-    EXPECT_LT(R.norm(), 1e-12 * B.norm()) << seed;
+  for (auto storage : {solver::SparseFactor::Storage::Supernodal, solver::SparseFactor::Storage::Compact}) {
+    solver::SparseFactor f(storage, 3);
+    for (double seed : {0.3, 1.7}) {
+      const Eigen::SparseMatrix<double> K = block_ring(nv, 0.5, seed);
+      ASSERT_TRUE(f.factorize(K));
+      const Eigen::MatrixXd X = f.solve(B);
+      const Eigen::MatrixXd R = K.selfadjointView<Eigen::Lower>() * X - B;
+      EXPECT_LT(R.norm(), 1e-12 * B.norm()) << seed;
+    }
+    EXPECT_FALSE(f.factorize(block_ring(nv, -30, 0.3)));
   }
 }
 

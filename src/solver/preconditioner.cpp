@@ -53,7 +53,7 @@ Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKin
       sigma_(sigma),
       kind_(kind),
       blocks_(kind == PreconditionerKind::Full ? problem.mesh().num_vertices() : 0),
-      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Simplicial,
+      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Compact,
               kind == PreconditionerKind::Full ? 3 : 1) {
   if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
   // The pairs the blocks fill: the vertices, the edges and each hinge's two wing vertices (the

@@ -29,6 +29,8 @@ class Preconditioner {
   void apply(const std::vector<double>& v, std::vector<double>& out) const;
   /// OUT = P⁻¹ V for every column at once (the full kind solves them in one pass).
   void apply(const Eigen::MatrixXd& V, Eigen::MatrixXd& out) const;
+  /// The lower triangle of B as last assembled (#V square in vertex mode, 3·#V in full).
+  const Eigen::SparseMatrix<double>& matrix() const { return K_; }
 
  private:
   void solve_base(const std::vector<double>& v, std::vector<double>& out) const;  // B⁻¹ v

@@ -68,9 +68,53 @@ cholmod_dense view(const double* x, Eigen::Index rows, Eigen::Index cols) {
 
 }  // namespace
 
+constexpr int kCompactSupernodalFrom = 10000;
+
 struct SparseFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
+  // Storage::Compact: the solves' simplicial copy of L, without the zeros that relaxed
+  // amalgamation pads the supernodes with (L keeps its supernodal form for the next
+  // factorisation). Its pattern is made once; later factorisations only gather its values from
+  // L's blocks, at `source` (no allocation, no page faults: the level-4 run took 25 % longer
+  // when the copy was made afresh each time).
+  bool compact = false;
+  cholmod_factor* S = nullptr;
+  std::vector<std::size_t> source;  // S's value k is L's value source[k]
+
+  void make_compact_copy(cholmod_sparse& A) {
+    S = cholmod_copy_factor(L, &c);
+    cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, S, &c);
+    cholmod_resymbol(&A, nullptr, 0, 1, S, &c);
+    if (c.status != CHOLMOD_OK) {
+      cholmod_free_factor(&S, &c);
+      return;
+    }
+    // Where each entry of S sits in L's blocks: column j of supernode s is the block's column
+    // j − super[s], whose rows are s's (sorted) row list, of which S keeps a sorted subset.
+    const auto* super = static_cast<const int*>(L->super);
+    const auto* pi = static_cast<const int*>(L->pi);
+    const auto* px = static_cast<const int*>(L->px);
+    const auto* rows = static_cast<const int*>(L->s);
+    const auto* sp = static_cast<const int*>(S->p);
+    const auto* si = static_cast<const int*>(S->i);
+    source.resize(static_cast<std::size_t>(sp[L->n]));
+    for (std::size_t s = 0; s < L->nsuper; ++s) {
+      const int nrow = pi[s + 1] - pi[s];
+      for (int j = super[s]; j < super[s + 1]; ++j) {
+        int r = j - super[s];  // the diagonal's place in the row list
+        for (int k = sp[j]; k < sp[j + 1]; ++k) {
+          while (rows[pi[s] + r] != si[k]) ++r;
+          source[k] = static_cast<std::size_t>(px[s]) + static_cast<std::size_t>(j - super[s]) * nrow + r;
+        }
+      }
+    }
+  }
+  void gather_compact_values() {
+    const auto* from = static_cast<const double*>(L->x);
+    auto* to = static_cast<double*>(S->x);
+    for (std::size_t k = 0; k < source.size(); ++k) to[k] = from[source[k]];
+  }
   // cholmod_solve2's solution and workspace, kept from one solve to the next: cholmod_solve
   // allocates them afresh each time, and at 40 962 vertices the fresh pages of those 3 MB were most
   // of a 9 ms preconditioner application (first touches cost ~12 µs a page on the benchmark
@@ -84,21 +128,33 @@ struct SparseFactor::Impl {
   ~Impl() {
     for (cholmod_dense** d : {&X, &Y, &E})
       if (*d) cholmod_free_dense(d, &c);
-    if (L) cholmod_free_factor(&L, &c);
+    for (cholmod_factor** f : {&L, &S})
+      if (*f) cholmod_free_factor(f, &c);
     cholmod_finish(&c);
   }
   // x = K⁻¹ b for the columns of b (rows × cols, column-major).
   void solve(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
     cholmod_dense B = view(b, rows, cols);
-    cholmod_solve2(CHOLMOD_A, L, &B, nullptr, &X, nullptr, &Y, &E, &c);
+    cholmod_solve2(CHOLMOD_A, compact ? S : L, &B, nullptr, &X, nullptr, &Y, &E, &c);
     const double* result = static_cast<const double*>(X->x);
     std::copy(result, result + rows * cols, x);
   }
 };
 
 SparseFactor::SparseFactor(Storage storage, int block) : impl_(std::make_unique<Impl>()), block_(block) {
-  impl_->c.supernodal = storage == Storage::Supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
-  impl_->c.final_ll = storage == Storage::Supernodal;  // the simplicial factor stays LDLᵀ
+  impl_->c.supernodal = CHOLMOD_SUPERNODAL;
+  if (storage == Storage::Compact) {
+    impl_->compact = true;
+    // Wider amalgamation than CHOLMOD's default (4, 16, 48 columns; 0.8, 0.1, 0.05 zeros): the
+    // vertex matrix's supernodes are small, and the BLAS works better on fewer, larger ones. At
+    // 40 962 vertices (rbc_bench, one thread) the numeric factorisation took 45 ms against 121 ms
+    // with the defaults and 165 ms for CHOLMOD's simplicial LDLᵀ before (46 ms with the gather
+    // into the solves' copy). The padding (4.95 M entries against L's 1.79 M) would cost the
+    // memory-bound solves twice the time, so they read the compact copy instead.
+    const double columns[3] = {16, 64, 128}, zeros[3] = {0.8, 0.3, 0.15};
+    std::copy(columns, columns + 3, impl_->c.nrelax);
+    std::copy(zeros, zeros + 3, impl_->c.zrelax);
+  }
 }
 
 SparseFactor::~SparseFactor() = default;
@@ -114,6 +170,14 @@ void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
   cholmod_common& c = impl_->c;
   cholmod_sparse A = view(K);
   const int n = static_cast<int>(K.rows()), b = block_, m = n / b;
+  // Below ~10 000 rows a compact matrix is factorised simplicially (LDLᵀ, no BLAS): the level-4
+  // discocyte took 0.227 s so against 0.239 s supernodally, level 5 the same either way
+  // (1.23 s), level 6 0.9 s less supernodally (9.9 against 10.8 s; five and three runs).
+  if (impl_->compact && n < kCompactSupernodalFrom) {
+    impl_->compact = false;
+    c.supernodal = CHOLMOD_SIMPLICIAL;
+    c.final_ll = false;
+  }
   // The block graph: column j of it has the blocks below the diagonal of scalar column b·j.
   Eigen::SparseMatrix<double> G(m, m);
   {
@@ -147,13 +211,20 @@ bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
   cholmod_factorize(&A, impl_->L, &impl_->c);
   const cholmod_factor& L = *impl_->L;
   if (impl_->c.status != CHOLMOD_OK || L.minor != L.n) return false;
-  if (L.is_super) return true;
-  // An LDLᵀ of an indefinite matrix can exist: refuse it as the LLᵀ would (D is each column's
-  // first entry).
-  const int* p = static_cast<const int*>(L.p);
-  const double* x = static_cast<const double*>(L.x);
-  for (std::size_t j = 0; j < L.n; ++j)
-    if (!(x[p[j]] > 0)) return false;
+  if (!L.is_super) {  // an LDLᵀ of an indefinite matrix can exist: refuse it as the LLᵀ would
+    const int* p = static_cast<const int*>(L.p);
+    const double* x = static_cast<const double*>(L.x);
+    for (std::size_t j = 0; j < L.n; ++j)
+      if (!(x[p[j]] > 0)) return false;
+  }
+  if (impl_->compact) {
+    if (impl_->S) {
+      impl_->gather_compact_values();
+    } else {
+      impl_->make_compact_copy(A);
+      if (!impl_->S) return false;
+    }
+  }
   return true;
 }
 

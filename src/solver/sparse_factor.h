@@ -11,10 +11,12 @@ namespace rbc::solver {
 
 class SparseFactor {
  public:
-  /// How the factor is stored. Supernodal (dense blocks, BLAS-3) pays where the factor fills, as
-  /// the full Gauss–Newton matrix's does; simplicial where it stays sparse, as the vertex
-  /// matrix's 1-ring does (src/solver/README.md). Eigen's fallback is always simplicial.
-  enum class Storage { Supernodal, Simplicial };
+  /// How the factor is stored. Supernodal: dense blocks (BLAS-3) for the factorisation and the
+  /// solves, which pays where the factor fills, as the full Gauss–Newton matrix's does. Compact,
+  /// where it stays sparse, as the vertex matrix's 1-ring does: from 10 000 rows factorised in
+  /// blocks, then solved from a simplicial copy without the blocks' padding; below, simplicial
+  /// throughout (src/solver/README.md). Eigen's fallback is always its simplicial LDLᵀ.
+  enum class Storage { Supernodal, Compact };
   /// `block`: K is made of block×block blocks (3 for a matrix over the vertices' x, y, z), and
   /// is ordered on the graph of its blocks.
   explicit SparseFactor(Storage storage = Storage::Supernodal, int block = 1);

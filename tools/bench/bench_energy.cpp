@@ -108,8 +108,37 @@ void BM_PreconditionerApply(benchmark::State& state) {
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
 
+// The vertex preconditioner's factorisation alone, of the matrix a rebuild at the benchmark state
+// assembles. Args: level, backend (0: SparseFactor as built, CHOLMOD when found; 1: Eigen's
+// simplicial LDLᵀ with AMD, the factorisation before CHOLMOD, as a reference in the same run).
+void BM_VertexFactorisation(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
+  solver::Problem problem(model, c.x);
+  solver::Preconditioner P(problem, 1.0, solver::PreconditionerKind::Vertex);
+  P.rebuild(c.x);
+  const Eigen::SparseMatrix<double>& K = P.matrix();
+  if (state.range(1) == 0) {
+    solver::SparseFactor f(solver::SparseFactor::Storage::Compact, 1);
+    f.factorize(K);  // the analysis, once per run in the solver
+    for (auto _ : state) benchmark::DoNotOptimize(f.factorize(K));
+  } else {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    ldlt.analyzePattern(K);
+    for (auto _ : state) {
+      ldlt.factorize(K);
+      benchmark::DoNotOptimize(ldlt.info());
+    }
+  }
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
 }  // namespace
 
+BENCHMARK(BM_VertexFactorisation)
+    ->ArgNames({"level", "eigen"})
+    ->ArgsProduct({{3, 4, 5, 6, 7}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Evaluate)->Apply(models)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Evaluate)->Name("BM_Term")->Apply(terms)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactSearch)->ArgName("level")->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
