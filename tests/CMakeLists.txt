@@ -73,6 +73,10 @@ rbc_cli_refuses(run_start_outside_limit "the start mesh is outside the limits of
 # it (the budget stops it: exit 3).
 rbc_cli_refuses(run_start_outside_ade_limit "the start mesh is outside the limits of term 'ddad'" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|limits.beta_L=0.3|--set|targets.dA0=0.9|--set|solver.target_stages=0|--out|${CMAKE_CURRENT_BINARY_DIR}/ade_refused")
 rbc_cli_exits(run_start_inside_first_stage 3 "NOT CONVERGED \\(max_evaluations\\).*targets reached in [0-9]+ stages from V = [0-9.]+, ΔA = 0\\.17" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=3|--set|limits.beta_L=0.3|--set|targets.dA0=0.9|--set|solver.max_evaluations=400|--set|solver.stability=off|--out|${CMAKE_CURRENT_BINARY_DIR}/ade_staged")
+# Truncated Newton from the command line: converged, with its Hessian products counted; out of
+# budget, exit 3.
+rbc_cli_test(run_newton "newton: converged \\(gradient\\) after [0-9]+ iterations.*[0-9]+ Hessian–vector products" "${RBC}|run|${C}/discocyte.toml|--solver|newton|--set|mesh.level=3|--set|solver.stability=off|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/newton")
+rbc_cli_exits(run_newton_budget 3 "newton: NOT CONVERGED \\(max_evaluations\\)" "${RBC}|run|${C}/discocyte.toml|--solver|newton|--set|mesh.level=3|--set|solver.max_evaluations=50|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/newton_budget")
 # Verlet on the coarse level-3 SFS holds a spring at its barrier: reported, exit 3 (not converged).
 rbc_cli_exits(verlet_stuck_at_limit 3 "NOT CONVERGED \\(stuck_at_limit\\).*term 'spring' is held at its barrier" "${RBC}|run|${C}/discocyte.toml|--solver|verlet|--set|mesh.level=3|--set|model.element_sizes=given|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stuck")
 # The stretch: a level-3 discocyte pulled with 50 pN converges and reports both diameters.

@@ -98,6 +98,34 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
   EXPECT_NEAR(c.m.diameter / a.m.diameter, 1, 2e-3);
 }
 
+// Truncated Newton–CG reaches the same discocyte (one of its nearly degenerate neighbours: its
+// observables, not its energy, must agree), never raising the energy, and says what it cost.
+TEST(Solvers, NewtonCgAgreesWithLbfgsOnTheSmallDiscocyte) {
+  const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
+  const Solved n = solve(kSmallDiscocyte, solver::Method::Newton);
+  EXPECT_TRUE(n.r.converged) << n.r.stop_reason << " " << n.r.message;
+  EXPECT_LE(n.r.gnorm_inf, 3e-4);
+  for (auto [x, y] : {std::pair{a.m.area, n.m.area},
+                      {a.m.volume, n.m.volume},
+                      {a.m.delta_a, n.m.delta_a},
+                      {a.m.delta_a_prime, n.m.delta_a_prime}})
+    EXPECT_NEAR(y / x, 1, 1e-3);
+  EXPECT_NEAR(n.m.diameter / a.m.diameter, 1, 2e-3);
+  EXPECT_LT(n.m.mirror_asymmetry, 0.02);
+  EXPECT_LT(n.r.worst_limit_fraction, 0.98);
+  EXPECT_NE(n.r.message.find("Hessian–vector products"), std::string::npos) << n.r.message;
+  ASSERT_GT(n.r.history.size(), 5u);
+  for (std::size_t i = 1; i < n.r.history.size(); ++i)
+    EXPECT_LE(n.r.history[i].energy, n.r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
+}
+
+TEST(Solvers, NewtonCgOutOfBudgetSaysSo) {
+  const Solved n = solve({"mesh.level=3", "solver.max_evaluations=50"}, solver::Method::Newton);
+  EXPECT_FALSE(n.r.converged);
+  EXPECT_EQ(n.r.stop_reason, "max_evaluations");
+  EXPECT_GT(n.r.gnorm_inf, 3e-4);
+}
+
 TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
   // The paper's dynamics (m = 1, μ = 49.14, Δt = 2e-3) on the level-3 mesh. With coefficients
   // not matched to the mesh (model.element_sizes = "given") a spring is pinned at its barrier

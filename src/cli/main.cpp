@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
   };
   auto* c_run = app.add_subcommand("run", "find the equilibrium shape of a scene and write its run folder");
   add_run_options(c_run, ra);
-  c_run->add_option("--solver", ra.solver, "lbfgs | nlopt | ipopt | verlet (default: solver.method)")
-      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}));
+  c_run->add_option("--solver", ra.solver, "lbfgs | nlopt | ipopt | verlet | newton (default: solver.method)")
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet", "newton"}));
   c_run
       ->add_option("--resume", ra.resume,
                    "continue the run in this folder from its checkpoint.bin (after an interruption or a budget "
@@ -84,10 +84,10 @@ int main(int argc, char** argv) {
   auto* c_cmp = app.add_subcommand("compare", "run two solvers on one scene and compare shapes, measures and cost");
   add_run_options(c_cmp, ca.run);
   c_cmp->add_option("--first", ca.first, "first solver")
-      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet", "newton"}))
       ->capture_default_str();
   c_cmp->add_option("--second", ca.second, "second solver")
-      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet"}))
+      ->check(CLI::IsMember({"lbfgs", "nlopt", "ipopt", "verlet", "newton"}))
       ->capture_default_str();
 
   SweepArgs sa;

@@ -17,10 +17,35 @@ double largest_displacement(const std::vector<double>& d) {
   return std::sqrt(m);
 }
 
+// Four partial sums: with one, each add waits for the last, and the dot products of the
+// two-loop recursion below were 7 % of the level-4 solve.
+double dot(const double* a, const double* b, std::size_t n) {
+  double s[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) s[k] += a[i + k] * b[i + k];
+  for (; i < n; ++i) s[0] += a[i] * b[i];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
+  return dot(a.data(), b.data(), a.size());
+}
+
+// v += c·u, then returns w·v: one pass over v where an axpy and the next dot product took two.
+double axpy_dot(double c, const std::vector<double>& u, std::vector<double>& v, const std::vector<double>& w) {
+  double s[4] = {0, 0, 0, 0};
+  const std::size_t n = v.size();
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) {
+      v[i + k] += c * u[i + k];
+      s[k] += w[i + k] * v[i + k];
+    }
+  for (; i < n; ++i) {
+    v[i] += c * u[i];
+    s[0] += w[i] * v[i];
+  }
+  return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
 struct Pair {
@@ -28,20 +53,23 @@ struct Pair {
   double rho;
 };
 
-// d = −H g by the two-loop recursion with H0 = P⁻¹.
+// d = −H g by the two-loop recursion with H0 = P⁻¹, each axpy fused with the next dot product.
 void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::vector<double>& g,
                std::vector<double>& d) {
+  const std::size_t m = mem.size();
   std::vector<double> q = g, r;
-  std::vector<double> alpha(mem.size());
-  for (std::size_t k = mem.size(); k-- > 0;) {
-    alpha[k] = mem[k].rho * dot(mem[k].s, q);
-    for (std::size_t i = 0; i < q.size(); ++i) q[i] -= alpha[k] * mem[k].y[i];
-  }
+  std::vector<double> alpha(m);
+  if (m > 0) alpha[m - 1] = mem[m - 1].rho * dot(mem[m - 1].s, q);
+  for (std::size_t k = m - 1; m > 0 && k-- > 0;)  // q −= α_{k+1} y_{k+1}; α_k = ρ_k s_k·q
+    alpha[k] = mem[k].rho * axpy_dot(-alpha[k + 1], mem[k + 1].y, q, mem[k].s);
+  if (m > 0)
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] -= alpha[0] * mem[0].y[i];
   P.apply(q, r);
-  for (std::size_t k = 0; k < mem.size(); ++k) {
-    const double beta = mem[k].rho * dot(mem[k].y, r);
-    for (std::size_t i = 0; i < r.size(); ++i) r[i] += mem[k].s[i] * (alpha[k] - beta);
-  }
+  double beta = m > 0 ? mem[0].rho * dot(mem[0].y, r) : 0;
+  for (std::size_t k = 0; k + 1 < m; ++k)  // r += (α_k − β_k) s_k; β_{k+1} = ρ_{k+1} y_{k+1}·r
+    beta = mem[k + 1].rho * axpy_dot(alpha[k] - beta, mem[k].s, r, mem[k + 1].y);
+  if (m > 0)
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] += mem[m - 1].s[i] * (alpha[m - 1] - beta);
   d.resize(g.size());
   for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
 }

@@ -11,7 +11,7 @@
 
 namespace rbc::solver {
 
-enum class Method { Lbfgs, Nlopt, Ipopt, Verlet };
+enum class Method { Lbfgs, Nlopt, Ipopt, Verlet, Newton };
 /// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
 /// 3·#V Gauss–Newton matrix.
 enum class PreconditionerKind { Vertex, Full };
@@ -50,8 +50,11 @@ struct Options {
   int record_every() const { return method == Method::Verlet ? 100 : 1; }
 };
 
-inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {
-    {"lbfgs", Method::Lbfgs}, {"nlopt", Method::Nlopt}, {"ipopt", Method::Ipopt}, {"verlet", Method::Verlet}};
+inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {{"lbfgs", Method::Lbfgs},
+                                                                       {"nlopt", Method::Nlopt},
+                                                                       {"ipopt", Method::Ipopt},
+                                                                       {"verlet", Method::Verlet},
+                                                                       {"newton", Method::Newton}};
 inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
     {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
 inline constexpr std::pair<std::string_view, Regularise> kRegulariseNames[] = {
@@ -80,7 +83,8 @@ template <class Visitor>
 void describe_options(Visitor& v) {
   using units::Dim;
   constexpr double big = 1e300;
-  v.choice("solver.method", "minimiser (lbfgs: preconditioned L-BFGS) or the damped dynamics (verlet)",
+  v.choice("solver.method",
+           "minimiser (lbfgs: preconditioned L-BFGS; newton: truncated Newton–CG) or the damped dynamics (verlet)",
            &Options::method, kMethodNames);
   v.real("solver.gtol", "stop when the largest gradient component ‖∇U‖∞ is at most this", Dim::Force, &Options::gtol, 0,
          big, true);

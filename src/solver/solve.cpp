@@ -4,6 +4,7 @@
 #include "solver/ipopt_solver.h"
 #include "solver/kink_continuation.h"
 #include "solver/lbfgs.h"
+#include "solver/newton_cg.h"
 #include "solver/nlopt_lbfgs.h"
 #include "solver/regularisation.h"
 #include "solver/saddle_escape.h"
@@ -29,8 +30,9 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
   Problem& minimiser = pure ? *line_search : problem;
   Monitor mon(problem, o, hooks.progress);
   Result r;
-  // The minimiser starts (lbfgs, and Ipopt's warm phase) approach their targets in stages from far starts; a
-  // resumed run is past that. lbfgs and verlet read hooks.resume themselves (their state is richer).
+  // The minimiser starts (lbfgs, newton, and Ipopt's warm phase) approach their targets in stages from far
+  // starts, the stages by lbfgs; a resumed run is past that. lbfgs, newton and verlet read hooks.resume
+  // themselves (their state is richer).
   std::string note;
   const int stages = !hooks.resume && stages_targets(o) ? target_stages(minimiser, o) : 0;
   if (hooks.resume)
@@ -38,7 +40,7 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
   else if (stages > 1)
     problem.set_x(approach_targets(minimiser, x0, o, stages, hooks.progress, note));
   if (pure) problem.add_evaluations(line_search->evaluations());
-  if (hooks.resume && o.method != Method::Lbfgs && o.method != Method::Verlet)
+  if (hooks.resume && o.method != Method::Lbfgs && o.method != Method::Verlet && o.method != Method::Newton)
     problem.add_evaluations(hooks.resume->evaluations);
   switch (o.method) {
     case Method::Lbfgs: {
@@ -92,6 +94,9 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
     }
     case Method::Nlopt:
       r = nlopt_lbfgs(problem, o, mon);
+      break;
+    case Method::Newton:
+      r = newton_cg(problem, o, hooks, mon);
       break;
     case Method::Verlet:
       r = verlet(problem, o, hooks, mon);

@@ -87,7 +87,7 @@ int stages_needed(Problem& problem, const std::vector<double>& x0) {
 }
 
 bool stages_targets(const Options& o) {
-  return o.method == Method::Lbfgs || (o.method == Method::Ipopt && o.ipopt_warm_start);
+  return o.method == Method::Lbfgs || o.method == Method::Newton || (o.method == Method::Ipopt && o.ipopt_warm_start);
 }
 
 std::optional<energy::ModelParams> first_stage(Problem& problem, const Options& o) {

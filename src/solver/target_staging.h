@@ -25,7 +25,7 @@
 
 namespace rbc::solver {
 
-/// Whether the method approaches its targets in stages: lbfgs, and Ipopt's warm phase.
+/// Whether the method approaches its targets in stages (run by lbfgs): lbfgs, newton, and Ipopt's warm phase.
 bool stages_targets(const Options& options);
 
 /// Stages for options.target_stages = −1: none if the start lies inside the limits of the scene's
