@@ -1,6 +1,6 @@
 // Microbenchmarks of the hot path (issue: speed): energy and energy + gradient of each term and
-// of the whole classic and nonlinear models, the preconditioner build and apply, at icosphere
-// levels 3–6 (642 … 40962 vertices). Each reports the cost per vertex (counter ns_per_vertex),
+// of the whole classic and nonlinear models (levels 3–7, 642 … 163 842 vertices), the
+// preconditioner build and apply (levels 3–6) and the vertex factorisation alone (3–7). Each reports the cost per vertex (counter ns_per_vertex),
 // so linear scaling shows as a flat counter. Not a test: tools/bench/speed turns the output into
 // the target table and the cost-vs-vertices slope.
 #include <benchmark/benchmark.h>
@@ -71,7 +71,7 @@ void BM_ContactSearch(benchmark::State& state) {
 
 void models(benchmark::internal::Benchmark* b) {
   b->ArgNames({"level", "form", "term", "grad"});
-  for (int level = 3; level <= 6; ++level)
+  for (int level = 3; level <= 7; ++level)
     for (int form : {0, 1})
       for (int grad : {0, 1}) b->Args({level, form, -1, grad});
 }
