@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "analysis/shape_measures.h"
 #include "analysis/stretch_measures.h"
@@ -69,6 +70,45 @@ TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
     EXPECT_NEAR(apb, bpa, 1e-10 * std::abs(apb));
     EXPECT_GT(apa, 0);
   }
+}
+
+// The line searches check the limits only when an evaluation reports an element on its law's
+// continuation (past the switch at 0.98 of a limit): the flag must be set whenever an element is
+// past a limit. Checked with the limit nearest reached at 0.97, 0.99 and 1.01 of it in two ways:
+// one vertex pulled outwards (its springs and triangles: the element terms) and the whole SFS
+// stretched (the global area term first).
+TEST(Solvers, EvaluationsFlagElementsOnTheirContinuation) {
+  const auto s = config::default_scene(kSmallDiscocyte);
+  const auto m = config::build_meshes(s);
+  energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  solver::Problem problem(model, m.start);
+  std::vector<double> g;
+  EXPECT_FALSE(model.evaluate(m.reference.x, g).continued);
+  const std::vector<double>& x0 = m.reference.x;
+  auto pulled = [&](double t) {  // vertex 0 moved by t along its position vector
+    std::vector<double> x = x0;
+    for (int k = 0; k < 3; ++k) x[k] *= 1 + t;
+    return x;
+  };
+  auto stretched = [&](double t) {
+    std::vector<double> x = x0;
+    for (double& v : x) v *= 1 + t;
+    return x;
+  };
+  for (const auto& move :
+       {std::function<std::vector<double>(double)>(pulled), std::function<std::vector<double>(double)>(stretched)})
+    for (double target : {0.97, 0.99, 1.01}) {
+      double lo = 0, hi = 2;  // the worst limit fraction grows with t
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (problem.worst_limit(move(mid)).fraction < target ? lo : hi) = mid;
+      }
+      const std::vector<double> x = move(0.5 * (lo + hi));
+      ASSERT_NEAR(problem.worst_limit(x).fraction, target, 1e-6);
+      const energy::Evaluation e = model.evaluate(x, g);
+      EXPECT_TRUE(std::isfinite(e.total)) << target;  // the continued laws stay finite past a limit
+      EXPECT_EQ(e.continued, target > 0.98) << target << " " << problem.worst_limit(x).term;
+    }
 }
 
 TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {

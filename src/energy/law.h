@@ -34,9 +34,11 @@ class Continuation {
   bool enabled() const { return enabled_; }
   double lower_switch() const { return lo_; }
   double upper_switch() const { return hi_; }
+  /// Whether δ lies in an extended region (beyond a switch point).
+  bool extends(double d) const { return enabled_ && !(d >= lo_ && d <= hi_); }
   /// True if δ lies in an extended region; then `out` holds the Taylor polynomial there.
   bool extend(double d, LawValue& out) const {
-    if (!enabled_ || (d >= lo_ && d <= hi_)) return false;
+    if (!extends(d)) return false;
     const LawValue& a = d > hi_ ? at_hi_ : at_lo_;
     const double h = d - (d > hi_ ? hi_ : lo_);
     out = {a.u + h * (a.du + 0.5 * h * a.d2u), a.du + h * a.d2u, a.d2u};

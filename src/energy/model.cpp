@@ -49,6 +49,7 @@ Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> g
     if (!(mask & (1u << i))) continue;
     Violation v;
     out.per_term[i] = terms_[i]->evaluate(geom_, want_grad ? &adj_ : nullptr, &v);
+    out.continued = out.continued || v.continued;
     if (!std::isfinite(out.per_term[i]) && out.feasible) {
       out.feasible = false;
       out.violation = v;

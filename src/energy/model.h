@@ -19,6 +19,9 @@ struct Evaluation {
   std::array<double, kPropertyCount> per_term{};
   bool feasible = true;  // false: some element outside its limits (pure laws only)
   Violation violation;
+  // Some element lay on its law's continuation: a line search must then check the limits
+  // (Problem::worst_limit); otherwise none can be past one.
+  bool continued = false;
 };
 
 class Model {

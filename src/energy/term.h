@@ -23,6 +23,9 @@ struct Violation {
   std::string term;
   int element = -1;  // −1 for a global term
   double delta = 0, lower = 0, upper = 0;
+  // Set by an evaluation in which some element lay on its law's continuation (past the switch at
+  // a fraction of a limit): only then can one lie past a limit with the energy still finite.
+  bool continued = false;
 };
 
 /// Receives the 3×3 blocks (row-major) of a symmetric matrix coupling vertices a ≥ b; the

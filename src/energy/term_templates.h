@@ -3,6 +3,7 @@
 // global measure (GlobalTermOf). The registry (registry.cpp) instantiates them, one per property;
 // the element loop inside is monomorphic, so one virtual call per term per evaluation remains.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "energy/measures.h"
@@ -22,6 +23,14 @@ inline double law_lower(const Law& law) {
 }
 inline double law_upper(const Law& law) {
   return std::visit([](const auto& l) { return l.upper(); }, law);
+}
+// Whether δ lies on the law's continuation (laws without limits have none).
+template <class L>
+bool on_continuation(const L& law, double d) {
+  if constexpr (requires { law.continuation(); })
+    return law.continuation().extends(d);
+  else
+    return false;
 }
 // Adds w ∇δ∇δᵀ over the vertices of one element's local gradient, lower blocks only.
 inline void add_outer(const LocalGradient& lg, double w, BlockSink& out) {
@@ -92,8 +101,11 @@ class ElementTermOf final : public Term {
   // element past a limit makes the sum +inf, and the first such element is then named.
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
+    std::atomic<bool> continued{false};  // rare, so a relaxed store where it happens
     const double energy = parallel::sum(measure_.count(), g.parallel(), [&](int e) {
-      const LawValue v = law(measure_.delta(g, e));
+      const double d = measure_.delta(g, e);
+      const LawValue v = law(d);
+      if (detail::on_continuation(law, d)) continued.store(true, std::memory_order_relaxed);
       if (!std::isfinite(v.u)) return kInf;
       const double w = weight(e);
       if (adj) {
@@ -102,6 +114,7 @@ class ElementTermOf final : public Term {
       }
       return w * v.u;
     });
+    if (violation && continued.load(std::memory_order_relaxed)) violation->continued = true;
     if (std::isfinite(energy)) return energy;
     for (int e = 0; e < measure_.count(); ++e)
       if (const double d = measure_.delta(g, e); !std::isfinite(law(d).u)) {
@@ -156,6 +169,8 @@ class GlobalTermOf final : public GlobalTerm {
   double evaluate(const Geometry& g, Adjoint* adj, Violation* violation) const override {
     const double d = delta(g);
     const LawValue v = energy::evaluate(law_, d);
+    if (violation && std::visit([d](const auto& l) { return detail::on_continuation(l, d); }, law_))
+      violation->continued = true;
     if (!std::isfinite(v.u)) {
       if (violation) *violation = {name(), -1, d, detail::law_lower(law_), detail::law_upper(law_)};
       return kInf;

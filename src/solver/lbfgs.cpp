@@ -174,7 +174,10 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       if (std::isfinite(en.total) && round_off && gnd >= c2 * gd && gnd <= (2 * c1 - 1) * gd) accepted = true;
       // A step into an element's barrier is too long even where the continued laws stay finite
       // (they are so only that the search can bracket): every accepted iterate is inside every limit.
-      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd || problem.worst_limit(xn).fraction >= 1)
+      // Only an element on its law's continuation can be past a limit, so only then are the limits
+      // checked (checked every time, they were 5 % of the level-4 solve).
+      else if (!std::isfinite(en.total) || en.total > e.total + c1 * a * gd ||
+               (en.continued && problem.worst_limit(xn).fraction >= 1))
         hi = a;
       else if (gnd < c2 * gd && a < a_max)
         lo = a;

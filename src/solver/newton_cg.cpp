@@ -106,7 +106,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
       en = problem.evaluate(xn, gn);
       // Armijo, or at round-off, where it can no longer be decided; never past a limit.
       const bool lower = en.total <= e.total + c1 * a * gp || std::abs(en.total - e.total) <= 1e-12 * std::abs(e.total);
-      accepted = std::isfinite(en.total) && lower && problem.worst_limit(xn).fraction < 1;
+      accepted = std::isfinite(en.total) && lower && !(en.continued && problem.worst_limit(xn).fraction >= 1);
       if (!accepted) a *= 0.5;
     }
     if (!accepted) {
