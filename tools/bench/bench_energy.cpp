@@ -1,8 +1,9 @@
 // Microbenchmarks of the hot path (issue: speed): energy and energy + gradient of each term and
 // of the whole classic and nonlinear models (levels 3–7, 642 … 163 842 vertices), the
-// preconditioner build and apply (levels 3–6) and the vertex factorisation alone (3–7). Each reports the cost per vertex (counter ns_per_vertex),
-// so linear scaling shows as a flat counter. Not a test: tools/bench/speed turns the output into
-// the target table and the cost-vs-vertices slope.
+// preconditioner build and apply (levels 3–6) and the vertex factorisation alone (3–7). Each
+// reports the cost per vertex (counter ns_per_vertex), so linear scaling shows as a flat counter.
+// Not a test: tools/bench/speed turns the output into the target table and the cost-vs-vertices
+// slope.
 #include <benchmark/benchmark.h>
 
 #include <memory>
