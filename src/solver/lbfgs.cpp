@@ -9,29 +9,8 @@
 namespace rbc::solver {
 namespace {
 
-// The largest Euclidean displacement of a vertex along d (3 per vertex).
-double largest_displacement(const std::vector<double>& d) {
-  double m = 0;
-  for (std::size_t i = 0; i + 2 < d.size(); i += 3)
-    m = std::max(m, d[i] * d[i] + d[i + 1] * d[i + 1] + d[i + 2] * d[i + 2]);
-  return std::sqrt(m);
-}
-
-// Four partial sums: with one, each add waits for the last, and the dot products of the
-// two-loop recursion below were 7 % of the level-4 solve.
-double dot(const double* a, const double* b, std::size_t n) {
-  double s[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) s[k] += a[i + k] * b[i + k];
-  for (; i < n; ++i) s[0] += a[i] * b[i];
-  return (s[0] + s[1]) + (s[2] + s[3]);
-}
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  return dot(a.data(), b.data(), a.size());
-}
-
-// v += c·u, then returns w·v: one pass over v where an axpy and the next dot product took two.
+// v += c·u, then returns w·v (in four partial sums, as dot): one pass over v where an axpy and the
+// next dot product took two.
 double axpy_dot(double c, const std::vector<double>& u, std::vector<double>& v, const std::vector<double>& w) {
   double s[4] = {0, 0, 0, 0};
   const std::size_t n = v.size();

@@ -14,6 +14,26 @@ double inf_norm(const std::vector<double>& v) {
   return m;
 }
 
+double largest_displacement(const std::vector<double>& d) {
+  double m = 0;
+  for (std::size_t i = 0; i + 2 < d.size(); i += 3)
+    m = std::max(m, d[i] * d[i] + d[i + 1] * d[i + 1] + d[i + 2] * d[i + 2]);
+  return std::sqrt(m);
+}
+
+double dot(const double* a, const double* b, std::size_t n) {
+  double s[4] = {0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int k = 0; k < 4; ++k) s[k] += a[i + k] * b[i + k];
+  for (; i < n; ++i) s[0] += a[i] * b[i];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  return dot(a.data(), b.data(), a.size());
+}
+
 Monitor::Monitor(Problem& problem, const Options& options, const Progress& progress)
     : problem_(problem), options_(options), progress_(progress), gtol_(options.gtol) {}
 

@@ -8,18 +8,6 @@
 namespace rbc::solver {
 namespace {
 
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
-}
-
-double largest_entry(const std::vector<double>& v) {
-  double m = 0;
-  for (double e : v) m = std::max(m, std::abs(e));
-  return m;
-}
-
 // The step cap in mean edge lengths. lbfgs caps at ½ l̄, but a Newton step comes with the
 // curvature along it: the discocyte from the SFS (evaluations, solver s) took at levels 4 / 5 / 6
 // 210 / 411 / 938 evaluations (0.20 / 1.36 / 14.3 s) at ½ l̄, 213 / 373 / 685 at 2 l̄, 200 / 308 /
@@ -68,7 +56,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
       // H d ≈ (∇U(x + h d) − ∇U(x)) / h, the largest coordinate move h‖d‖∞ = 1e-6 l̄: the
       // difference's O(h) error is then far below what CG needs, and the gradient's rounding over
       // h stays ~1e-8 of the curvature.
-      const double h = 1e-6 * lbar / std::max(largest_entry(d), 1e-300);
+      const double h = 1e-6 * lbar / std::max(inf_norm(d), 1e-300);
       for (std::size_t i = 0; i < n; ++i) xh[i] = x[i] + h * d[i];
       const bool finite = std::isfinite(problem.evaluate(xh, gh).total);
       ++products;
@@ -97,8 +85,8 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
       gp = dot(g, p);
     }
     // Backtracking from the full step, capped, and bounded as lbfgs's (self-avoidance's bound).
-    const double a_max = problem.step_bound(x) / std::max(largest_entry(p), 1e-300);
-    double a = std::min({1.0, max_step / std::max(largest_entry(p), 1e-300), a_max});
+    const double a_max = problem.step_bound(x) / std::max(largest_displacement(p), 1e-300);
+    double a = std::min({1.0, max_step / std::max(inf_norm(p), 1e-300), a_max});
     bool accepted = false;
     energy::Evaluation en;
     for (int ls = 0; ls < 40 && !accepted; ++ls) {

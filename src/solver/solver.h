@@ -134,5 +134,12 @@ Result solve(energy::Model& model, const std::vector<double>& x0, const Options&
 
 /// ‖v‖∞.
 double inf_norm(const std::vector<double>& v);
+/// The largest Euclidean displacement of a vertex along d (3 entries per vertex): what a term's
+/// step bound (energy::Model::step_bound) limits.
+double largest_displacement(const std::vector<double>& d);
+/// a·b, in four partial sums: with one, each add waits for the last (the dot products of the
+/// L-BFGS two-loop recursion were 7 % of the level-4 solve).
+double dot(const double* a, const double* b, std::size_t n);
+double dot(const std::vector<double>& a, const std::vector<double>& b);
 
 }  // namespace rbc::solver
