@@ -68,8 +68,6 @@ cholmod_dense view(const double* x, Eigen::Index rows, Eigen::Index cols) {
 
 }  // namespace
 
-constexpr int kCompactSupernodalFrom = 10000;
-
 struct SparseFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
@@ -78,7 +76,8 @@ struct SparseFactor::Impl {
   // factorisation). Its pattern is made once; later factorisations only gather its values from
   // L's blocks, at `source` (no allocation, no page faults: the level-4 run took 25 % longer
   // when the copy was made afresh each time).
-  bool compact = false;
+  bool compact_storage = false;  // asked for Storage::Compact
+  bool compact = false;          // ... and factorised supernodally, so solved from S
   cholmod_factor* S = nullptr;
   std::vector<std::size_t> source;  // S's value k is L's value source[k]
 
@@ -142,19 +141,7 @@ struct SparseFactor::Impl {
 };
 
 SparseFactor::SparseFactor(Storage storage, int block) : impl_(std::make_unique<Impl>()), block_(block) {
-  impl_->c.supernodal = CHOLMOD_SUPERNODAL;
-  if (storage == Storage::Compact) {
-    impl_->compact = true;
-    // Wider amalgamation than CHOLMOD's default (4, 16, 48 columns; 0.8, 0.1, 0.05 zeros): the
-    // vertex matrix's supernodes are small, and the BLAS works better on fewer, larger ones. At
-    // 40 962 vertices (rbc_bench, one thread) the numeric factorisation took 45 ms against 121 ms
-    // with the defaults and 165 ms for CHOLMOD's simplicial LDLᵀ before (46 ms with the gather
-    // into the solves' copy). The padding (4.95 M entries against L's 1.79 M) would cost the
-    // memory-bound solves twice the time, so they read the compact copy instead.
-    const double columns[3] = {16, 64, 128}, zeros[3] = {0.8, 0.3, 0.15};
-    std::copy(columns, columns + 3, impl_->c.nrelax);
-    std::copy(zeros, zeros + 3, impl_->c.zrelax);
-  }
+  impl_->compact_storage = storage == Storage::Compact;
 }
 
 SparseFactor::~SparseFactor() = default;
@@ -170,13 +157,23 @@ void SparseFactor::analyse(const Eigen::SparseMatrix<double>& K) {
   cholmod_common& c = impl_->c;
   cholmod_sparse A = view(K);
   const int n = static_cast<int>(K.rows()), b = block_, m = n / b;
-  // Below ~10 000 rows a compact matrix is factorised simplicially (LDLᵀ, no BLAS): the level-4
-  // discocyte took 0.227 s so against 0.239 s supernodally, level 5 the same either way
-  // (1.23 s), level 6 0.9 s less supernodally (9.9 against 10.8 s; five and three runs).
-  if (impl_->compact && n < kCompactSupernodalFrom) {
-    impl_->compact = false;
-    c.supernodal = CHOLMOD_SIMPLICIAL;
-    c.final_ll = false;
+  // A compact matrix is factorised simplicially (LDLᵀ, no BLAS) below 10 000 rows: the level-4
+  // discocyte took 0.227 s against 0.239 s supernodally, level 5 the same either way (1.23 s),
+  // level 6 0.9 s less supernodally (9.9 against 10.8 s; five and three runs).
+  impl_->compact = impl_->compact_storage && n >= 10000;
+  const bool supernodal = !impl_->compact_storage || impl_->compact;
+  c.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  c.final_ll = supernodal;  // the simplicial factor stays LDLᵀ
+  if (impl_->compact) {
+    // Wider amalgamation than CHOLMOD's default (4, 16, 48 columns; 0.8, 0.1, 0.05 zeros): the
+    // vertex matrix's supernodes are small, and the BLAS works better on fewer, larger ones. At
+    // 40 962 vertices (rbc_bench, one thread) the numeric factorisation took 45 ms against
+    // 121 ms with the defaults and 165 ms for CHOLMOD's simplicial LDLᵀ before (46 ms with the
+    // gather into the solves' copy). The padding (4.95 M entries against L's 1.79 M) would cost
+    // the memory-bound solves twice the time, so they read the compact copy instead.
+    const double columns[3] = {16, 64, 128}, zeros[3] = {0.8, 0.3, 0.15};
+    std::copy(columns, columns + 3, c.nrelax);
+    std::copy(zeros, zeros + 3, c.zrelax);
   }
   // The block graph: column j of it has the blocks below the diagonal of scalar column b·j.
   Eigen::SparseMatrix<double> G(m, m);
