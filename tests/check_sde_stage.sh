@@ -1,7 +1,8 @@
 #!/bin/sh
-# An SDE stage config, cold as shipped (level 4): it must converge (exit 0), end in its intended
-# class by the classifier, and not cross itself. The classes were judged by eye on these states
-# (configs/sde/README.md); the test keeps the configs and the model from drifting apart.
+# An SDE stage config, cold as shipped (at its own level: E IV at level 5, ~80 s): it must
+# converge (exit 0), end in its intended class by the classifier, and not cross itself. The
+# classes were judged by eye on these states (configs/sde/README.md); the test keeps the configs
+# and the model from drifting apart.
 # Usage: check_sde_stage.sh RBCSHAPE CONFIG "CLASS"   e.g. … configs/sde/E4.toml "E IV"
 set -eu
 exe="$1"; scene="$2"; want="$3"

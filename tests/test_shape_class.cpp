@@ -139,6 +139,26 @@ TEST(ShapeClass, FlatTriangleWithSharpCornersIsAPlateNotAnEchinocyte) {
       << c.spicules << " spicules, crenation " << c.crenation << ", asphericity " << c.asphericity;
 }
 
+// Roughness is a fourth-order residual of h: a smooth feature w edges wide leaves ~h (l/w)⁴ of it,
+// 1/16 as much at each finer level, while vertex noise of a fixed fraction of an edge (here up to
+// 2 % per coordinate) leaves ~a/l², twice as much. The spicules: 30 Gaussians 0.25 µm (σ) wide on
+// the sphere, one edge at level 4, two at level 5. (The measure used before, h minus its
+// twice-averaged value, fell by only 2.2× on them and failed all three checks.)
+TEST(ShapeClass, RoughnessFadesForResolvedSpiculesNotForVertexNoise) {
+  auto noisy = [](int level) {
+    auto s = mapped(level, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; });
+    const double edge = 3.34 * 1.2 / (1 << level);  // the icosphere's mean edge on the sphere
+    mesh::perturb(s.x, 0.02 * edge, 7);
+    return classify(s).roughness;
+  };
+  const double smooth4 = classify(bumpy_sphere(4, 30, 0.3, 0.075)).roughness;
+  const double smooth5 = classify(bumpy_sphere(5, 30, 0.3, 0.075)).roughness;
+  const double noise4 = noisy(4), noise5 = noisy(5);
+  EXPECT_LT(smooth5, smooth4 / 6) << smooth4 << " → " << smooth5;
+  EXPECT_GT(noise5, noise4) << noise4 << " → " << noise5;
+  EXPECT_LT(smooth5, noise5 / 10) << "spicules " << smooth5 << ", noise of 2 % of an edge " << noise5;
+}
+
 TEST(ShapeClass, VertexScaleNoiseIsCrumplingNotSpicules) {
   auto s = mapped(4, [](double* p) { p[0] *= 3.34, p[1] *= 3.34, p[2] *= 3.34; });
   mesh::perturb(s.x, 0.08, 7);  // about a third of an edge, at every vertex

@@ -131,24 +131,36 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
   for (int v = 0; v < nv; ++v) h[v] *= R / av[v], normal[v].normalize();
   c.h_max = *std::max_element(h.begin(), h.end());
   c.h_min = *std::min_element(h.begin(), h.end());
-  // Regions are found on h averaged over 1-rings (twice): a spicule or dimple spans several
-  // edges and survives; vertex-scale crumpling, which the DIAD term can reward, averages out and
-  // shows as roughness instead.
-  std::vector<double> raw = h;
-  for (int pass = 0; pass < kSmoothing; ++pass) {
+  // The area-weighted average over each vertex's closed 1-ring.
+  auto ring_average = [&](const std::vector<double>& f) {
     std::vector<double> sum(nv), weight(nv);
-    for (int v = 0; v < nv; ++v) sum[v] = av[v] * h[v], weight[v] = av[v];
+    for (int v = 0; v < nv; ++v) sum[v] = av[v] * f[v], weight[v] = av[v];
     for (const mesh::Edge& e : m.edges()) {
-      sum[e.v1] += av[e.v2] * h[e.v2], weight[e.v1] += av[e.v2];
-      sum[e.v2] += av[e.v1] * h[e.v1], weight[e.v2] += av[e.v1];
+      sum[e.v1] += av[e.v2] * f[e.v2], weight[e.v1] += av[e.v2];
+      sum[e.v2] += av[e.v1] * f[e.v1], weight[e.v2] += av[e.v1];
     }
-    for (int v = 0; v < nv; ++v) h[v] = sum[v] / weight[v];
+    for (int v = 0; v < nv; ++v) sum[v] /= weight[v];
+    return sum;
+  };
+  // Roughness is what of h varies from vertex to vertex: r = h − ⟨h⟩ is the 1-ring residual, and
+  // r − ⟨r⟩ the part of it that a vertex's own neighbours do not share. A feature w edges wide
+  // leaves ~h (l/w)⁴ of it, so a spicule resolved over a few edges fades as the mesh is refined;
+  // vertex-scale crumpling passes at full amplitude at every resolution. The median, so that the
+  // few vertices of sharp spicule tips do not count. (h minus its twice-averaged value would leave
+  // ~h (l/w)² and read smooth level-4 spicules as nearly crumpled.)
+  std::vector<double> residual = h;
+  {
+    const std::vector<double> mean = ring_average(h);
+    for (int v = 0; v < nv; ++v) residual[v] -= mean[v];
+    const std::vector<double> shared = ring_average(residual);
+    std::vector<double> deviation(nv);
+    for (int v = 0; v < nv; ++v) deviation[v] = std::abs(residual[v] - shared[v]);
+    std::nth_element(deviation.begin(), deviation.begin() + nv / 2, deviation.end());
+    c.roughness = deviation[nv / 2];
   }
-  // The median, so that the few vertices of sharp spicule tips do not count as roughness.
-  std::vector<double> deviation(nv);
-  for (int v = 0; v < nv; ++v) deviation[v] = std::abs(raw[v] - h[v]);
-  std::nth_element(deviation.begin(), deviation.begin() + nv / 2, deviation.end());
-  c.roughness = deviation[nv / 2];
+  // Regions are found on h averaged over 1-rings (twice): a spicule or dimple spans several
+  // edges and survives; crumpling averages out and shows as roughness instead.
+  for (int pass = 0; pass < kSmoothing; ++pass) h = ring_average(h);
   auto fill = [&](Region& r, bool highest) {
     for (int v : r.vertices) {
       r.area += av[v];

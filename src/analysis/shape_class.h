@@ -28,13 +28,13 @@ struct ShapeClass {
   double asphericity = 0;         // Eq. 31 (gyration), 0 for a sphere
   double reduced_volume = 0;
   double h_max = 0, h_min = 0;  // extreme dimensionless vertex mean curvatures (before smoothing)
-  double roughness = 0;         // median |h − its 1-ring average|: vertex-scale crumpling
+  double roughness = 0;         // median |r − ⟨r⟩|, r = h − ⟨h⟩ (1-ring averages): vertex-scale crumpling
 };
 
 /// The thresholds (documented in README, "Shape classes").
 inline constexpr double kSpiculeRegion = 3.5, kSpiculePeak = 5.0, kSpiculeMaxArea = 0.05, kSpiculeMaxExtent = 0.5;
 inline constexpr double kConcave = -0.2, kConcaveArea = 0.02;
-inline constexpr double kCrenated = 0.08, kRough = 1.0;
+inline constexpr double kCrenated = 0.08, kRough = 0.5;
 inline constexpr double kCrease = -6, kPlate = 0.10, kPlateCorners = 0.3;
 inline constexpr double kShallowCup = 0.5, kDeepCup = 0.85, kFlatCup = 0.08, kRoundCup = 0.035;
 inline constexpr int kSmoothing = 2;
