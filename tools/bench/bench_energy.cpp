@@ -6,6 +6,7 @@
 // slope.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 
 #include "energy/model.h"
@@ -16,12 +17,17 @@ using namespace rbc;
 
 namespace {
 
-// A state away from the reference, so every law works off its minimum: the SFS with 0.01 µm
-// uniform noise (the gradient-check state of the model tests).
+// A state away from the reference, so every law works off its minimum: the SFS with uniform noise
+// of 0.01 µm at level 4 (the gradient-check state of the model tests), a fixed fraction of the
+// edge at every level (halved per finer level, as the edges are), so that every level sees the
+// same strains and the laws take the same paths; a fixed 0.01 µm is a sixth of an edge at level 7
+// and sent a third of its springs past the table onto the closed form (log1p).
 struct Case {
   mesh::Surface sfs;
   std::vector<double> x;
-  explicit Case(int level) : sfs(mesh::stress_free_spheroid(level, 140, 0.94)), x(sfs.x) { mesh::perturb(x, 0.01, 7); }
+  explicit Case(int level) : sfs(mesh::stress_free_spheroid(level, 140, 0.94)), x(sfs.x) {
+    mesh::perturb(x, 0.01 * std::ldexp(1.0, 4 - level), 7);
+  }
 };
 
 const Case& case_at(int level) {
