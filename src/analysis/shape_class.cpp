@@ -142,21 +142,20 @@ ShapeClass classify_shape(const mesh::TriMesh& m, std::span<const double> x) {
     for (int v = 0; v < nv; ++v) sum[v] /= weight[v];
     return sum;
   };
-  // Roughness is what of h varies from vertex to vertex: r = h − ⟨h⟩ is the 1-ring residual, and
-  // r − ⟨r⟩ the part of it that a vertex's own neighbours do not share. A feature w edges wide
-  // leaves ~h (l/w)⁴ of it, so a spicule resolved over a few edges fades as the mesh is refined;
-  // vertex-scale crumpling passes at full amplitude at every resolution. The median, so that the
-  // few vertices of sharp spicule tips do not count. (h minus its twice-averaged value would leave
-  // ~h (l/w)² and read smooth level-4 spicules as nearly crumpled.)
-  std::vector<double> residual = h;
+  // Roughness is the part of h that varies from vertex to vertex: r = h − ⟨h⟩ is the 1-ring
+  // residual, and r − ⟨r⟩ the part of it that a vertex's own neighbours do not share. A feature w
+  // edges wide leaves ~h (l/w)⁴ of it, so a spicule resolved over a few edges fades as the mesh is
+  // refined; vertex-scale crumpling passes at full amplitude at every resolution. The median, so
+  // that the few vertices of sharp spicule tips do not count. (h minus its twice-averaged value
+  // would leave ~h (l/w)² and read smooth level-4 spicules as nearly crumpled.)
   {
+    std::vector<double> residual = h;
     const std::vector<double> mean = ring_average(h);
     for (int v = 0; v < nv; ++v) residual[v] -= mean[v];
     const std::vector<double> shared = ring_average(residual);
-    std::vector<double> deviation(nv);
-    for (int v = 0; v < nv; ++v) deviation[v] = std::abs(residual[v] - shared[v]);
-    std::nth_element(deviation.begin(), deviation.begin() + nv / 2, deviation.end());
-    c.roughness = deviation[nv / 2];
+    for (int v = 0; v < nv; ++v) residual[v] = std::abs(residual[v] - shared[v]);
+    std::nth_element(residual.begin(), residual.begin() + nv / 2, residual.end());
+    c.roughness = residual[nv / 2];
   }
   // Regions are found on h averaged over 1-rings (twice): a spicule or dimple spans several
   // edges and survives; crumpling averages out and shows as roughness instead.
