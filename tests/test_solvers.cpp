@@ -38,6 +38,23 @@ Solved solve(const std::vector<std::string>& overrides, solver::Method method) {
 
 const std::vector<std::string> kSmallDiscocyte = {"mesh.level=3"};
 
+// Two runs ended in the same equilibrium: A, V, ΔA and ΔA′ within 1e-3, the diameter within 2e-3
+// (the model's minima are nearly degenerate, so observables, not energies, must agree).
+void expect_same_observables(const Solved& a, const Solved& b) {
+  for (auto [x, y] : {std::pair{a.m.area, b.m.area},
+                      {a.m.volume, b.m.volume},
+                      {a.m.delta_a, b.m.delta_a},
+                      {a.m.delta_a_prime, b.m.delta_a_prime}})
+    EXPECT_NEAR(y / x, 1, 1e-3);
+  EXPECT_NEAR(b.m.diameter / a.m.diameter, 1, 2e-3);
+}
+
+// No accepted iterate raised the energy (beyond rounding).
+void expect_energy_never_rises(const solver::Result& r) {
+  for (std::size_t i = 1; i < r.history.size(); ++i)
+    EXPECT_LE(r.history[i].energy, r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
+}
+
 TEST(Solvers, PreconditionedLbfgsFindsTheSymmetricBiconcaveDiscocyte) {
   const Solved s = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   EXPECT_TRUE(s.r.converged) << s.r.stop_reason;
@@ -114,8 +131,7 @@ TEST(Solvers, EvaluationsFlagElementsOnTheirContinuation) {
 TEST(Solvers, EnergyNeverIncreasesAlongAcceptedIterates) {
   const Solved s = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   ASSERT_GT(s.r.history.size(), 10u);
-  for (std::size_t i = 1; i < s.r.history.size(); ++i)
-    EXPECT_LE(s.r.history[i].energy, s.r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
+  expect_energy_never_rises(s.r);
 }
 
 TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
@@ -123,12 +139,7 @@ TEST(Solvers, NloptAndIpoptAgreeWithLbfgsOnTheSmallDiscocyte) {
   // Ipopt holds A = A0 and V = V0 exactly: a slightly different equilibrium, same ADE state.
   const Solved b = solve(kSmallDiscocyte, solver::Method::Nlopt);
   EXPECT_TRUE(b.r.converged) << b.r.stop_reason << " " << b.r.message;
-  for (auto [x, y] : {std::pair{a.m.area, b.m.area},
-                      {a.m.volume, b.m.volume},
-                      {a.m.delta_a, b.m.delta_a},
-                      {a.m.delta_a_prime, b.m.delta_a_prime}})
-    EXPECT_NEAR(y / x, 1, 1e-3);
-  EXPECT_NEAR(b.m.diameter / a.m.diameter, 1, 2e-3);
+  expect_same_observables(a, b);
   const Solved c = solve(kSmallDiscocyte, solver::Method::Ipopt);
   EXPECT_TRUE(c.r.converged) << c.r.stop_reason << " " << c.r.message;
   EXPECT_NEAR(c.m.area, 140, 1e-7);
@@ -145,18 +156,12 @@ TEST(Solvers, NewtonCgAgreesWithLbfgsOnTheSmallDiscocyte) {
   const Solved n = solve(kSmallDiscocyte, solver::Method::Newton);
   EXPECT_TRUE(n.r.converged) << n.r.stop_reason << " " << n.r.message;
   EXPECT_LE(n.r.gnorm_inf, 3e-4);
-  for (auto [x, y] : {std::pair{a.m.area, n.m.area},
-                      {a.m.volume, n.m.volume},
-                      {a.m.delta_a, n.m.delta_a},
-                      {a.m.delta_a_prime, n.m.delta_a_prime}})
-    EXPECT_NEAR(y / x, 1, 1e-3);
-  EXPECT_NEAR(n.m.diameter / a.m.diameter, 1, 2e-3);
+  expect_same_observables(a, n);
   EXPECT_LT(n.m.mirror_asymmetry, 0.02);
   EXPECT_LT(n.r.worst_limit_fraction, 0.98);
   EXPECT_NE(n.r.message.find("Hessian–vector products"), std::string::npos) << n.r.message;
   ASSERT_GT(n.r.history.size(), 5u);
-  for (std::size_t i = 1; i < n.r.history.size(); ++i)
-    EXPECT_LE(n.r.history[i].energy, n.r.history[i - 1].energy * (1 + 1e-12)) << "iteration " << i;
+  expect_energy_never_rises(n.r);
 }
 
 TEST(Solvers, NewtonCgOutOfBudgetSaysSo) {
@@ -173,14 +178,8 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
   const Solved a = solve(kSmallDiscocyte, solver::Method::Lbfgs);
   const Solved v = solve({"mesh.level=3", "solver.max_evaluations=100000"}, solver::Method::Verlet);
   EXPECT_TRUE(v.r.converged) << v.r.stop_reason << " " << v.r.message;
-  // Nearly degenerate minima: observables, not energies, must agree.
-  for (auto [x, y] : {std::pair{a.m.area, v.m.area},
-                      {a.m.volume, v.m.volume},
-                      {a.m.delta_a, v.m.delta_a},
-                      {a.m.delta_a_prime, v.m.delta_a_prime},
-                      {a.m.asphericity_gyration, v.m.asphericity_gyration}})
-    EXPECT_NEAR(y / x, 1, 1e-3);
-  EXPECT_NEAR(v.m.diameter / a.m.diameter, 1, 2e-3);
+  expect_same_observables(a, v);
+  EXPECT_NEAR(v.m.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-3);
   EXPECT_NEAR(v.r.energy / a.r.energy, 1, 3e-3);
 }
 

@@ -54,6 +54,18 @@ void per_vertex(benchmark::State& state, int vertices) {
       benchmark::Counter(vertices, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// The nonlinear model of a case, its problem and a preconditioner of the given kind (the model and
+// the problem are referred to by what follows them, so they live together).
+struct Preconditioned {
+  energy::Model model;
+  solver::Problem problem;
+  solver::Preconditioner P;
+  Preconditioned(const Case& c, solver::PreconditionerKind kind)
+      : model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true),
+        problem(model, c.x),
+        P(problem, 1.0, kind) {}
+};
+
 // Args: level, form (0 classic, 1 nonlinear), term (−1: all seven), gradient (0/1).
 void BM_Evaluate(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
@@ -93,23 +105,18 @@ void terms(benchmark::internal::Benchmark* b) {
 // Args: level, kind (0 vertex, 1 full).
 void BM_PreconditionerBuild(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
-  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
-  solver::Problem problem(model, c.x);
-  solver::Preconditioner P(problem, 1.0,
-                           state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
-  for (auto _ : state) benchmark::DoNotOptimize(P.rebuild(c.x));
+  Preconditioned p(c, state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
+  for (auto _ : state) benchmark::DoNotOptimize(p.P.rebuild(c.x));
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
 
 void BM_PreconditionerApply(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
-  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
-  solver::Problem problem(model, c.x);
-  solver::Preconditioner P(problem, 1.0, solver::PreconditionerKind::Vertex);
-  P.rebuild(c.x);
+  Preconditioned p(c, solver::PreconditionerKind::Vertex);
+  p.P.rebuild(c.x);
   std::vector<double> v(c.x), out;
   for (auto _ : state) {
-    P.apply(v, out);
+    p.P.apply(v, out);
     benchmark::DoNotOptimize(out.data());
   }
   per_vertex(state, c.sfs.mesh.num_vertices());
@@ -120,11 +127,9 @@ void BM_PreconditionerApply(benchmark::State& state) {
 // simplicial LDLᵀ with AMD, the factorisation before CHOLMOD, as a reference in the same run).
 void BM_VertexFactorisation(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
-  energy::Model model(c.sfs.mesh, c.sfs.x, params(energy::TermForm::Nonlinear), true);
-  solver::Problem problem(model, c.x);
-  solver::Preconditioner P(problem, 1.0, solver::PreconditionerKind::Vertex);
-  P.rebuild(c.x);
-  const Eigen::SparseMatrix<double>& K = P.matrix();
+  Preconditioned p(c, solver::PreconditionerKind::Vertex);
+  p.P.rebuild(c.x);
+  const Eigen::SparseMatrix<double>& K = p.P.matrix();
   if (state.range(1) == 0) {
     solver::SparseFactor f(solver::SparseFactor::Storage::Compact, 1);
     f.factorize(K);  // the analysis, once per run in the solver
