@@ -82,16 +82,26 @@ struct LocalGradientSink {
   void coordinate(int v, const double* e, double c) { out.add(v, e, c); }
 };
 
+/// The reciprocals of reference values: the term loops multiply by them, since a division costs
+/// the core as much as a dozen multiplications.
+inline std::vector<double> reciprocals(const std::vector<double>& v) {
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) r[i] = 1 / v[i];
+  return r;
+}
+
 /// δ_j = l_j / l0_j − 1 (springs).
 struct SpringStretch {
-  std::vector<double> l0;
+  explicit SpringStretch(std::vector<double> lengths) : l0(std::move(lengths)), inv_l0(reciprocals(l0)) {}
+  std::vector<double> l0, inv_l0;
   static constexpr unsigned needs = geometry::kLengths;
   int count() const { return static_cast<int>(l0.size()); }
   static constexpr bool on_faces = false;
-  double delta(const Geometry& g, int j) const { return g.length(j) / l0[j] - 1; }
+  // (l − l0)/l0 rather than l/l0 − 1: exactly 0 at rest, and no cancellation near it.
+  double delta(const Geometry& g, int j) const { return (g.length(j) - l0[j]) * inv_l0[j]; }
   template <class Sink>
   void chain(const Geometry&, int j, double c, Sink& s) const {
-    s.length(j, c / l0[j]);
+    s.length(j, c * inv_l0[j]);
   }
   /// c ∇²δ_j = (c/l0_j) ∇²l_j: the blocks (I − êêᵀ)/l on the diagonal, −(I − êêᵀ)/l between the
   /// ends. With c = U′ > 0 (tension) it is positive semi-definite: the transverse stiffness a
@@ -99,7 +109,7 @@ struct SpringStretch {
   template <class BlockSink>
   void add_curvature(const Geometry& g, int j, double c, BlockSink& out) const {
     const mesh::Edge& E = g.mesh().edges()[j];
-    const double k = c / (l0[j] * g.length(j));
+    const double k = c * inv_l0[j] / g.length(j);
     double grad[6], diag[9], off[9];
     g.length_gradient(j, grad);
     const double* e = grad + 3;  // ∂l/∂x_v2 = ê
@@ -114,31 +124,35 @@ struct SpringStretch {
 
 /// δ_t = a_t / a0_t − 1 (local area).
 struct TriangleStretch {
-  std::vector<double> a0;
+  explicit TriangleStretch(std::vector<double> areas) : a0(std::move(areas)), inv_a0(reciprocals(a0)) {}
+  std::vector<double> a0, inv_a0;
   static constexpr unsigned needs = geometry::kAreas;
   int count() const { return static_cast<int>(a0.size()); }
   static constexpr bool on_faces = true;
-  double delta(const Geometry& g, int t) const { return g.area(t) / a0[t] - 1; }
+  double delta(const Geometry& g, int t) const { return (g.area(t) - a0[t]) * inv_a0[t]; }
   template <class Sink>
   void chain(const Geometry&, int t, double c, Sink& s) const {
-    s.area(t, c / a0[t]);
+    s.area(t, c * inv_a0[t]);
   }
 };
 
 /// Nonlinear bending: δm_j = (m_j − m0)/m_c with m_j = θ_j l_j / a_j^s (docs/model.md §4.2).
 struct EdgeCurvature {
+  EdgeCurvature(int count, double target, double scale) : edges(count), m0(target), inv_mc(1 / scale) {}
   int edges;
-  double m0, mc;
+  double m0, inv_mc;  // 1/m_c
   static constexpr unsigned needs = geometry::kAngles;
   int count() const { return edges; }
   static constexpr bool on_faces = false;
-  double delta(const Geometry& g, int j) const { return (g.angle(j) * g.length(j) / g.edge_area(j) - m0) / mc; }
+  double delta(const Geometry& g, int j) const {
+    return (g.angle(j) * g.length(j) * g.inverse_edge_area(j) - m0) * inv_mc;
+  }
   template <class Sink>
   void chain(const Geometry& g, int j, double c, Sink& sink) const {
-    const double s = g.edge_area(j), l = g.length(j), t = g.angle(j), k = c / mc;
-    sink.angle(j, k * l / s);
-    sink.length(j, k * t / s);
-    sink.edge_area(j, -k * t * l / (s * s) / 3.0);  // a^s = (a_A + a_B)/3
+    const double r = g.inverse_edge_area(j), l = g.length(j), t = g.angle(j), k = c * inv_mc;
+    sink.angle(j, k * l * r);
+    sink.length(j, k * t * r);
+    sink.edge_area(j, -k * t * l * r * r * (1.0 / 3));  // a^s = (a_A + a_B)/3
   }
 };
 
@@ -150,15 +164,15 @@ struct BendingDensity {
   int count() const { return edges; }
   static constexpr bool on_faces = false;
   double delta(const Geometry& g, int j) const {
-    const double s = g.edge_area(j);
-    return g.angle(j) * g.length(j) / std::sqrt(s) - m0 * std::sqrt(s);
+    const double rs = std::sqrt(g.edge_area(j));
+    return g.angle(j) * g.length(j) / rs - m0 * rs;
   }
   template <class Sink>
   void chain(const Geometry& g, int j, double c, Sink& sink) const {
-    const double s = g.edge_area(j), rs = std::sqrt(s), l = g.length(j), t = g.angle(j);
-    sink.angle(j, c * l / rs);
-    sink.length(j, c * t / rs);
-    sink.edge_area(j, c * (-0.5 * t * l / (s * rs) - 0.5 * m0 / rs) / 3.0);
+    const double r = 1 / std::sqrt(g.edge_area(j)), l = g.length(j), t = g.angle(j);  // 1/√a^s
+    sink.angle(j, c * l * r);
+    sink.length(j, c * t * r);
+    sink.edge_area(j, c * (-0.5 * t * l * r * r * r - 0.5 * m0 * r) * (1.0 / 3));
   }
 };
 

@@ -99,20 +99,40 @@ class ElementTermOf final : public Term {
  private:
   // Each element writes only its own adjoint entries, so the loop may run in parallel; an
   // element past a limit makes the sum +inf, and the first such element is then named.
+  //
+  // The elements go through in batches of kBatch, one stage at a time: δ, the law, then the chain
+  // rule and the sum. The law is a long dependent chain per element (a degree-8 Horner); alone in
+  // its loop, the core overlaps the chains of several elements, which it cannot when each sits
+  // among an element's loads and stores. Every element's arithmetic, and the order of the sum,
+  // are those of one element at a time.
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
     std::atomic<bool> continued{false};  // rare, so a relaxed store where it happens
-    const double energy = parallel::sum(measure_.count(), g.parallel(), [&](int e) {
-      const double d = measure_.delta(g, e);
-      const LawValue v = law(d);
-      if (detail::on_continuation(law, d)) continued.store(true, std::memory_order_relaxed);
-      if (!std::isfinite(v.u)) return kInf;
-      const double w = weight(e);
-      if (adj) {
-        AdjointSink sink{*adj};
-        measure_.chain(g, e, w * v.du, sink);
+    const double energy = parallel::sum_ranges(measure_.count(), g.parallel(), [&](int begin, int end) {
+      double s = 0, d[kBatch], u[kBatch], du[kBatch];
+      for (int first = begin; first < end; first += kBatch) {
+        const int m = std::min(kBatch, end - first);
+        for (int i = 0; i < m; ++i) d[i] = measure_.delta(g, first + i);
+        for (int i = 0; i < m; ++i) {
+          const LawValue v = law(d[i]);
+          u[i] = v.u, du[i] = v.du;
+        }
+        for (int i = 0; i < m; ++i) {
+          if (detail::on_continuation(law, d[i])) continued.store(true, std::memory_order_relaxed);
+          if (!std::isfinite(u[i])) {
+            s += kInf;
+            continue;
+          }
+          const int e = first + i;
+          const double w = weight(e);
+          if (adj) {
+            AdjointSink sink{*adj};
+            measure_.chain(g, e, w * du[i], sink);
+          }
+          s += w * u[i];
+        }
       }
-      return w * v.u;
+      return s;
     });
     if (violation && continued.load(std::memory_order_relaxed)) violation->continued = true;
     if (std::isfinite(energy)) return energy;
@@ -124,6 +144,7 @@ class ElementTermOf final : public Term {
     return kInf;
   }
 
+  static constexpr int kBatch = 128;
   double weight(int e) const { return weight_.empty() ? 1.0 : weight_[e]; }
 
   Property prop_;

@@ -42,9 +42,11 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
     : mesh_(mesh),
       parallel_(mesh.num_vertices() >= parallel::kThresholdVertices && parallel::max_threads() > 1),
       len_(mesh.num_edges()),
+      inv_len_(mesh.num_edges()),
       unit_(3 * mesh.num_edges()),
       normal_(3 * mesh.num_faces()),
       area_(mesh.num_faces()),
+      inv_twice_area_(mesh.num_faces()),
       theta_(mesh.num_edges()) {}
 
 bool Geometry::current_at(std::span<const double> x, unsigned needs) const {
@@ -63,7 +65,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       double* e = &unit_[3 * j];
       sub(&x[3 * edges[j].v2], &x[3 * edges[j].v1], e);
       const double l = std::sqrt(dot(e, e)), inv = 1.0 / l;
-      len_[j] = l;
+      len_[j] = l, inv_len_[j] = inv;
       e[0] *= inv, e[1] *= inv, e[2] *= inv;
     });
   if (needs & (kAreas | kVolume)) {
@@ -76,6 +78,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       const double nn = std::sqrt(dot(n, n));
       area_[t] = 0.5 * nn;
       const double inv = 1.0 / nn;
+      inv_twice_area_[t] = inv;
       for (int k = 0; k < 3; ++k) normal_[3 * t + k] = n[k] * inv;
       cross(q, r, qr);
       return dot(p, qr);
@@ -120,15 +123,34 @@ void Geometry::length_gradient(int j, double out[6]) const {
   for (int k = 0; k < 3; ++k) out[k] = -e[k], out[3 + k] = e[k];
 }
 
-void Geometry::area_gradient(int t, double out[9]) const {
-  const double* n = &normal_[3 * t];
-  const auto& f = mesh_.faces()[t];
+namespace {
+
+// ½ n × (x_r − x_q) for the three corners p of a face (q, r the next two).
+inline void area_kernel(const double* n, const double* x, const mesh::Face& f, double out[9]) {
   for (int k = 0; k < 3; ++k) {
     double qr[3];
-    sub(&x_[3 * f[(k + 2) % 3]], &x_[3 * f[(k + 1) % 3]], qr);
-    cross(n, qr, &out[3 * k]);  // ½ n × (x_r − x_q)
+    sub(&x[3 * f[(k + 2) % 3]], &x[3 * f[(k + 1) % 3]], qr);
+    cross(n, qr, &out[3 * k]);
     for (int i = 0; i < 3; ++i) out[3 * k + i] *= 0.5;
   }
+}
+
+inline void hinge_kernel(const double* e, double inv_l, const double* r3, const double* r4, const double* na,
+                         double inv_ha, const double* nb, double inv_hb, double out[12]) {
+  const double s3 = dot(r3, e) * inv_l, s4 = dot(r4, e) * inv_l;
+  // n/h with h = 2a/l the wing height (the standard hinge gradient; sums to zero, no arccos).
+  for (int k = 0; k < 3; ++k) {
+    out[k] = (1 - s3) * inv_ha * na[k] + (1 - s4) * inv_hb * nb[k];
+    out[3 + k] = s3 * inv_ha * na[k] + s4 * inv_hb * nb[k];
+    out[6 + k] = -inv_ha * na[k];
+    out[9 + k] = -inv_hb * nb[k];
+  }
+}
+
+}  // namespace
+
+void Geometry::area_gradient(int t, double out[9]) const {
+  area_kernel(&normal_[3 * t], x_.data(), mesh_.faces()[t], out);
 }
 
 void Geometry::angle_gradient(int j, double out[12]) const {
@@ -136,60 +158,68 @@ void Geometry::angle_gradient(int j, double out[12]) const {
   double r3[3], r4[3];
   sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
   sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
-  hinge_gradient(&unit_[3 * j], len_[j], r3, r4, &normal_[3 * E.fa], area_[E.fa], &normal_[3 * E.fb], area_[E.fb], out);
+  const double l = len_[j];
+  hinge_kernel(&unit_[3 * j], inv_len_[j], r3, r4, &normal_[3 * E.fa], l * inv_twice_area_[E.fa], &normal_[3 * E.fb],
+               l * inv_twice_area_[E.fb], out);
 }
 
-void hinge_gradient(const double* e, double l, const double* r3, const double* r4, const double* na, double aa,
-                    const double* nb, double ab, double out[12]) {
-  const double s3 = dot(r3, e) / l, s4 = dot(r4, e) / l;
-  // n/h with h = 2a/l the wing height (the standard hinge gradient; sums to zero, no arccos).
-  const double ca = l / (2 * aa), cb = l / (2 * ab);
-  for (int k = 0; k < 3; ++k) {
-    out[k] = (1 - s3) * ca * na[k] + (1 - s4) * cb * nb[k];
-    out[3 + k] = s3 * ca * na[k] + s4 * cb * nb[k];
-    out[6 + k] = -ca * na[k];
-    out[9 + k] = -cb * nb[k];
-  }
+void hinge_gradient(const double* e, double inv_l, const double* r3, const double* r4, const double* na, double inv_ha,
+                    const double* nb, double inv_hb, double out[12]) {
+  hinge_kernel(e, inv_l, r3, r4, na, inv_ha, nb, inv_hb, out);
 }
 
+// One pass over the edges (∂l, ∂θ) and one over the faces (∂a, ∂V), each adding an element's
+// contributions to a vertex together, so that every gradient entry is loaded and stored once per
+// element.
 void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
   const auto& faces = mesh_.faces();
   const auto& edges = mesh_.edges();
-  double k[12];
   for (int j = 0; j < mesh_.num_edges(); ++j) {
+    const double dl = adj.dl[j], dt = adj.dtheta[j];
     const mesh::Edge& E = edges[j];
-    if (const double d = adj.dl[j]; d != 0) {
-      length_gradient(j, k);
-      axpy(d, k, &g[3 * E.v1]);
-      axpy(d, k + 3, &g[3 * E.v2]);
+    const double* e = &unit_[3 * j];
+    double* g1 = &g[3 * E.v1];
+    double* g2 = &g[3 * E.v2];
+    if (dt == 0) {  // no term on the angles: they, and the normals, need not be current
+      axpy(-dl, e, g1);
+      axpy(dl, e, g2);
+      continue;
     }
-    if (const double d = adj.dtheta[j]; d != 0) {
-      angle_gradient(j, k);
-      axpy(d, k, &g[3 * E.v1]);
-      axpy(d, k + 3, &g[3 * E.v2]);
-      axpy(d, k + 6, &g[3 * E.w3]);
-      axpy(d, k + 9, &g[3 * E.w4]);
+    double r3[3], r4[3], k[12];
+    sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
+    sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
+    const double l = len_[j];
+    hinge_kernel(e, inv_len_[j], r3, r4, &normal_[3 * E.fa], l * inv_twice_area_[E.fa], &normal_[3 * E.fb],
+                 l * inv_twice_area_[E.fb], k);
+    for (int i = 0; i < 3; ++i) {
+      g1[i] += dt * k[i] - dl * e[i];
+      g2[i] += dt * k[3 + i] + dl * e[i];
+    }
+    axpy(dt, k + 6, &g[3 * E.w3]);
+    axpy(dt, k + 9, &g[3 * E.w4]);
+  }
+  // A face's area adjoint is its own da plus the edge-area adjoints ds of its three edges, added
+  // in ascending edge order (as a scatter over the edges would add them).
+  const bool with_ds = !adj.ds.empty();
+  const auto& face_edges = mesh_.face_edges();
+  const double dv = adj.dV / 6.0;  // ∂V/∂x_p = (1/6) x_q × x_r
+  for (int t = 0; t < mesh_.num_faces(); ++t) {
+    double d = adj.da[t];
+    if (with_ds) {
+      const auto& fe = face_edges[t];
+      d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
+    }
+    if (d == 0 && dv == 0) continue;
+    const mesh::Face& f = faces[t];
+    double k[9];
+    area_kernel(&normal_[3 * t], x_.data(), f, k);
+    for (int v = 0; v < 3; ++v) {
+      double qr[3];
+      cross(&x_[3 * f[(v + 1) % 3]], &x_[3 * f[(v + 2) % 3]], qr);
+      double* gv = &g[3 * f[v]];
+      for (int i = 0; i < 3; ++i) gv[i] += d * k[3 * v + i] + dv * qr[i];
     }
   }
-  const std::vector<double>* da = &adj.da;
-  if (!adj.ds.empty()) {
-    da_ = adj.da;
-    for (int j = 0; j < mesh_.num_edges(); ++j) da_[edges[j].fa] += adj.ds[j], da_[edges[j].fb] += adj.ds[j];
-    da = &da_;
-  }
-  for (int t = 0; t < mesh_.num_faces(); ++t)
-    if (const double d = (*da)[t]; d != 0) {
-      area_gradient(t, k);
-      for (int v = 0; v < 3; ++v) axpy(d, k + 3 * v, &g[3 * faces[t][v]]);
-    }
-  if (adj.dV != 0)
-    for (int t = 0; t < mesh_.num_faces(); ++t)
-      for (int v = 0; v < 3; ++v) {
-        const int p = faces[t][v], q = faces[t][(v + 1) % 3], r = faces[t][(v + 2) % 3];
-        double c3[3];
-        cross(&x_[3 * q], &x_[3 * r], c3);
-        axpy(adj.dV / 6.0, c3, &g[3 * p]);  // ∂V/∂x_p = (1/6) x_q × x_r
-      }
   for (std::size_t i = 0; i < adj.dx.size(); ++i) g[i] += adj.dx[i];
 }
 

@@ -49,6 +49,8 @@ class Geometry {
   double area(int t) const { return area_[t]; }
   /// Edge area a_j^s = (a_A + a_B)/3 (docs/model.md §3; Σ_j a_j^s = A).
   double edge_area(int j) const { return (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]) / 3.0; }
+  /// 1/a_j^s, with one division.
+  double inverse_edge_area(int j) const { return 3.0 / (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]); }
   double total_area() const;
   /// l̄ = Σ l_j / #E (needs kLengths).
   double mean_length() const;
@@ -71,18 +73,20 @@ class Geometry {
   bool parallel_;
   std::vector<double> x_;
   unsigned computed_ = 0;
-  std::vector<double> len_, unit_;     // per edge: l, ê (3)
-  std::vector<double> normal_, area_;  // per face: unit normal n (3), a
-  std::vector<double> theta_;          // per edge
+  // The reciprocals 1/l and 1/(2a) are kept from the update, which divides once per element
+  // anyway: backprop then multiplies (a division costs the core as much as a dozen products).
+  std::vector<double> len_, inv_len_, unit_;            // per edge: l, 1/l, ê (3)
+  std::vector<double> normal_, area_, inv_twice_area_;  // per face: unit normal n (3), a, 1/(2a)
+  std::vector<double> theta_;                           // per edge
   double volume_ = 0;
-  mutable std::vector<double> da_;  // backprop: da with the per-edge ds folded in
 };
 
-/// ∂θ/∂(x_v1, x_v2, x_w3, x_w4) of one hinge from its unit edge e (v1 → v2), length l, wings
-/// r3 = x_w3 − x_v1, r4 = x_w4 − x_v1, and its faces' unit normals and areas (fa holds w3): the
-/// kernel of Geometry::angle_gradient, also for points that are not a Geometry's (hessians.cpp).
-void hinge_gradient(const double* e, double l, const double* r3, const double* r4, const double* na, double aa,
-                    const double* nb, double ab, double out[12]);
+/// ∂θ/∂(x_v1, x_v2, x_w3, x_w4) of one hinge from its unit edge e (v1 → v2), 1/l, wings
+/// r3 = x_w3 − x_v1, r4 = x_w4 − x_v1, its faces' unit normals (fa holds w3) and inverse wing
+/// heights 1/h = l/(2a): the kernel of Geometry::angle_gradient, also for points that are not a
+/// Geometry's (hessians.cpp).
+void hinge_gradient(const double* e, double inv_l, const double* r3, const double* r4, const double* na, double inv_ha,
+                    const double* nb, double inv_hb, double out[12]);
 
 /// |θ| below which a hinge counts as at the corner of the exact |θ| (rad).
 inline constexpr double kCornerAngle = 1e-5;

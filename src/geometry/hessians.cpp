@@ -113,7 +113,7 @@ void local_hinge_gradient(const mesh::TriMesh& m, const mesh::Edge& E, const dou
   for (int k = 0; k < 3; ++k) e[k] = p[3 + k] - p[k], r3[k] = p[6 + k] - p[k], r4[k] = p[9 + k] - p[k];
   const double l = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
   for (double& v : e) v /= l;
-  hinge_gradient(e, l, r3, r4, na.data(), aa, nb.data(), ab, out);
+  hinge_gradient(e, 1 / l, r3, r4, na.data(), l / (2 * aa), nb.data(), l / (2 * ab), out);
 }
 
 // w ∂²θ/∂x² of one hinge by central differences of its exact gradient, with a step of 1e-5 of the

@@ -76,6 +76,11 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
       int d = g[0] + g[1] + g[2] - a - b;
       edges_.push_back({a, b, static_cast<int>(f), twin->second, c, d});
     }
+  // Edges are numbered in ascending order, so each face's list comes out sorted.
+  face_edges_.assign(faces_.size(), {0, 0, 0});
+  std::vector<int> filled(faces_.size(), 0);
+  for (int j = 0; j < num_edges(); ++j)
+    for (int f : {edges_[j].fa, edges_[j].fb}) face_edges_[f][filled[f]++] = j;
   check_vertex_manifold(nv_, faces_, source);
 }
 

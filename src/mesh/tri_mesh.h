@@ -29,6 +29,8 @@ class TriMesh {
   int num_edges() const { return static_cast<int>(edges_.size()); }
   const std::vector<Face>& faces() const { return faces_; }
   const std::vector<Edge>& edges() const { return edges_; }
+  /// The three edges of each face, in ascending edge index.
+  const std::vector<std::array<int, 3>>& face_edges() const { return face_edges_; }
   /// Euler characteristic V − E + F (2 for a sphere).
   int euler_characteristic() const { return nv_ - num_edges() + num_faces(); }
 
@@ -36,6 +38,7 @@ class TriMesh {
   int nv_;
   std::vector<Face> faces_;
   std::vector<Edge> edges_;
+  std::vector<std::array<int, 3>> face_edges_;
 };
 
 /// Geometric validity of coordinates on a mesh: finite coordinates, no degenerate triangle

@@ -39,27 +39,30 @@ void for_each(int n, [[maybe_unused]] bool on, const Body& body) {
   for (int i = 0; i < n; ++i) body(i);
 }
 
-/// Σ_{i<n} term(i) in the fixed block order described above.
-template <class Term>
-double sum(int n, [[maybe_unused]] bool on, const Term& term) {
+/// Σ over the fixed blocks described above of range_sum(begin, end), which must return the serial
+/// sum s = 0, s += term(i) for i in [begin, end): a body that works through its range in stages.
+template <class RangeSum>
+double sum_ranges(int n, [[maybe_unused]] bool on, const RangeSum& range_sum) {
   const int blocks = (n + kBlock - 1) / kBlock;
-  if (blocks <= 1) {
-    double s = 0;
-    for (int i = 0; i < n; ++i) s += term(i);
-    return s;
-  }
+  if (blocks <= 1) return range_sum(0, n);
   static thread_local std::vector<double> scratch;  // grows once: no allocation per evaluation
   scratch.resize(blocks);
   double* partial = scratch.data();  // the worker threads must see the caller's buffer
   RBC_PARALLEL_FOR_IF_ON
-  for (int b = 0; b < blocks; ++b) {
-    double s = 0;
-    for (int i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) s += term(i);
-    partial[b] = s;
-  }
+  for (int b = 0; b < blocks; ++b) partial[b] = range_sum(b * kBlock, std::min(n, (b + 1) * kBlock));
   double s = 0;
   for (int b = 0; b < blocks; ++b) s += partial[b];
   return s;
+}
+
+/// Σ_{i<n} term(i) in the fixed block order described above.
+template <class Term>
+double sum(int n, bool on, const Term& term) {
+  return sum_ranges(n, on, [&](int begin, int end) {
+    double s = 0;
+    for (int i = begin; i < end; ++i) s += term(i);
+    return s;
+  });
 }
 
 }  // namespace rbc::parallel
