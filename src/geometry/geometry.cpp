@@ -41,13 +41,20 @@ void Adjoint::reset(const mesh::TriMesh& m, unsigned needs) {
 Geometry::Geometry(const mesh::TriMesh& mesh)
     : mesh_(mesh),
       parallel_(mesh.num_vertices() >= parallel::kThresholdVertices && parallel::max_threads() > 1),
+      ends_(mesh.num_edges()),
+      wing_faces_(mesh.num_edges()),
       len_(mesh.num_edges()),
       inv_len_(mesh.num_edges()),
       unit_(3 * mesh.num_edges()),
       normal_(3 * mesh.num_faces()),
       area_(mesh.num_faces()),
       inv_twice_area_(mesh.num_faces()),
-      theta_(mesh.num_edges()) {}
+      theta_(mesh.num_edges()) {
+  for (int j = 0; j < mesh.num_edges(); ++j) {
+    const mesh::Edge& E = mesh.edges()[j];
+    ends_[j] = {E.v1, E.v2}, wing_faces_[j] = {E.fa, E.fb};
+  }
+}
 
 bool Geometry::current_at(std::span<const double> x, unsigned needs) const {
   return (computed_ & needs) == needs && x.size() == x_.size() && std::equal(x.begin(), x.end(), x_.begin());
@@ -59,11 +66,10 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
   computed_ |= kCoordinates;                                                  // x_ is always current
   const auto& faces = mesh_.faces();
-  const auto& edges = mesh_.edges();
   if (needs & kLengths)
     parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
       double* e = &unit_[3 * j];
-      sub(&x[3 * edges[j].v2], &x[3 * edges[j].v1], e);
+      sub(&x[3 * ends_[j][1]], &x[3 * ends_[j][0]], e);
       const double l = std::sqrt(dot(e, e)), inv = 1.0 / l;
       len_[j] = l, inv_len_[j] = inv;
       e[0] *= inv, e[1] *= inv, e[2] *= inv;
@@ -87,7 +93,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   }
   if (needs & kAngles)
     parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
-      const double *na = &normal_[3 * edges[j].fa], *nb = &normal_[3 * edges[j].fb];
+      const double *na = &normal_[3 * wing_faces_[j][0]], *nb = &normal_[3 * wing_faces_[j][1]];
       double c[3];
       cross(na, nb, c);
       theta_[j] = hinge_angle(dot(c, &unit_[3 * j]), dot(na, nb));

@@ -6,6 +6,7 @@
 // l_j, dihedral angles θ_j, face areas a_t and the enclosed volume V (docs/model.md §3). So a term never
 // differentiates geometry itself: it adds ∂U/∂l_j, ∂U/∂θ_j, ∂U/∂a_t, ∂U/∂V into an Adjoint, and
 // Geometry::backprop applies ∂l/∂x, ∂θ/∂x, ∂a/∂x, ∂V/∂x once for all terms (docs/model.md §6).
+#include <array>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -48,9 +49,9 @@ class Geometry {
   double angle(int j) const { return theta_[j]; }
   double area(int t) const { return area_[t]; }
   /// Edge area a_j^s = (a_A + a_B)/3 (docs/model.md §3; Σ_j a_j^s = A).
-  double edge_area(int j) const { return (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]) / 3.0; }
+  double edge_area(int j) const { return (area_[wing_faces_[j][0]] + area_[wing_faces_[j][1]]) / 3.0; }
   /// 1/a_j^s, with one division.
-  double inverse_edge_area(int j) const { return 3.0 / (area_[mesh_.edges()[j].fa] + area_[mesh_.edges()[j].fb]); }
+  double inverse_edge_area(int j) const { return 3.0 / (area_[wing_faces_[j][0]] + area_[wing_faces_[j][1]]); }
   double total_area() const;
   /// l̄ = Σ l_j / #E (needs kLengths).
   double mean_length() const;
@@ -71,6 +72,9 @@ class Geometry {
  private:
   const mesh::TriMesh& mesh_;
   bool parallel_;
+  // Each edge's ends (v1, v2) and faces (fa, fb) apart from the rest of mesh::Edge: the passes
+  // that need only one pair then read a third of the bytes (at level 7 the edge table is 12 MB).
+  std::vector<std::array<int, 2>> ends_, wing_faces_;
   std::vector<double> x_;
   unsigned computed_ = 0;
   // The reciprocals 1/l and 1/(2a) are kept from the update, which divides once per element
