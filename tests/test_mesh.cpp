@@ -85,6 +85,26 @@ TEST(TriMesh, EdgeTableFollowsTheHingeConvention) {
   }
 }
 
+// Each face lists its own three edges, ascending (backprop adds their edge-area adjoints in that
+// order), checked against the edges' end vertices rather than the table's construction.
+TEST(TriMesh, FaceEdgesAreEachFacesOwnThreeEdgesAscending) {
+  const auto s = mesh::unit_icosphere(2);
+  const mesh::TriMesh& m = s.mesh;
+  ASSERT_EQ(static_cast<int>(m.face_edges().size()), m.num_faces());
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const auto& fe = m.face_edges()[f];
+    EXPECT_LT(fe[0], fe[1]);
+    EXPECT_LT(fe[1], fe[2]);
+    for (int j : fe) {
+      const mesh::Edge& e = m.edges()[j];
+      int shared = 0;
+      for (int v : m.faces()[f]) shared += (v == e.v1) + (v == e.v2);
+      EXPECT_EQ(shared, 2) << "face " << f << " edge " << j;
+      EXPECT_TRUE(e.fa == f || e.fb == f) << "face " << f << " edge " << j;
+    }
+  }
+}
+
 TEST(CheckGeometry, RefusesNaNDegenerateAndInwardMeshes) {
   const mesh::TriMesh m(4, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
   auto x = tet_x();
