@@ -19,6 +19,7 @@
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
 #include "solver/block_assembly.h"
+#include "solver/preconditioner.h"
 #include "solver/sparse_factor.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
@@ -230,6 +231,48 @@ TEST(BlockAssembly, CompressesTheBlocksIntoTheLowerTriangleExactly) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j <= i; ++j)
       EXPECT_EQ(seen[i * n + j], dense.H[i * n + j] + (i == j ? shift : 0.0)) << i << "," << j;
+}
+
+// The vertex preconditioner's matrix, rebuilt from the dense Gauss–Newton blocks by its rule:
+// a 3×3 block's trace/3 where its two vertices are one or share an edge; where they do not (a
+// hinge's two wings), |trace/3| on both diagonals; then the shift. The preconditioner forms the
+// traces as dot products of the gradients without the blocks, so this is an independent sum.
+TEST(VertexPreconditioner, KeepsEachBlocksTraceOnTheOneRingAndMovesTheRestToTheDiagonal) {
+  const test::PerturbedSfs m(1, 0.02, 9);
+  energy::Model model(m.sfs.mesh, m.x, at_rest(test::all_terms(energy::TermForm::Nonlinear), m.sfs.mesh, m.x), true);
+  const int n = model.dimension(), nv = n / 3;
+  test::DenseSink dense(n);
+  model.gauss_newton(m.x, dense);
+  std::vector<char> ring(static_cast<std::size_t>(nv) * nv, 0);
+  for (const mesh::Edge& e : m.sfs.mesh.edges()) ring[e.v1 * nv + e.v2] = ring[e.v2 * nv + e.v1] = 1;
+  const double shift = 0.37;
+  std::vector<double> want(static_cast<std::size_t>(nv) * nv, 0.0);
+  int wings = 0;
+  for (int a = 0; a < nv; ++a) {
+    want[a * nv + a] += shift;
+    for (int b = 0; b <= a; ++b) {
+      double t = 0;
+      for (int i = 0; i < 3; ++i) t += dense.H[(3 * a + i) * n + 3 * b + i] / 3;
+      if (a == b || ring[a * nv + b]) {
+        want[a * nv + b] += t;
+      } else if (t != 0) {
+        ++wings;
+        want[a * nv + a] += std::abs(t), want[b * nv + b] += std::abs(t);
+      }
+    }
+  }
+  EXPECT_EQ(wings, m.sfs.mesh.num_edges());  // every hinge couples its wings, and nothing else does
+  solver::Problem problem(model, m.x);
+  solver::Preconditioner P(problem, shift, solver::PreconditionerKind::Vertex);
+  ASSERT_TRUE(P.rebuild(m.x));
+  const Eigen::SparseMatrix<double>& K = P.matrix();
+  ASSERT_EQ(K.rows(), nv);
+  std::vector<double> got(want.size(), 0.0);
+  for (int c = 0; c < nv; ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) got[it.row() * nv + c] = it.value();
+  for (int a = 0; a < nv; ++a)
+    for (int b = 0; b <= a; ++b)
+      EXPECT_NEAR(got[a * nv + b], want[a * nv + b], 1e-12 * std::abs(want[a * nv + a])) << a << "," << b;
 }
 
 // By hand: a block given twice is summed, a vertex without blocks keeps the shift alone, and only

@@ -68,7 +68,7 @@ Evaluation Model::evaluate_masked(std::span<const double> x, std::span<double> g
 namespace rbc::energy {
 
 Model::RankOnes Model::gauss_newton(std::span<const double> x, BlockSink& local, unsigned mask) {
-  geom_.update(x, needs_ | geometry::kVolume);
+  if (!geom_.current_at(x, needs_ | geometry::kVolume)) geom_.update(x, needs_ | geometry::kVolume);
   RankOnes gn;
   for (std::size_t i = 0; i < terms_.size(); ++i) {
     if (!(mask & (1u << i))) continue;

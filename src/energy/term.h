@@ -34,6 +34,18 @@ class BlockSink {
  public:
   virtual ~BlockSink() = default;
   virtual void add(int a, int b, const double* block) = 0;
+  /// Adds w g gᵀ, g one element's gradient over `count` vertices (three values each), as its
+  /// lower blocks. A receiver that keeps less than the blocks overrides it and skips forming them.
+  virtual void add_outer(const int* vertex, const double* g, int count, double w) {
+    for (int a = 0; a < count; ++a)
+      for (int b = 0; b < count; ++b) {
+        if (vertex[a] < vertex[b]) continue;
+        double block[9];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) block[3 * i + j] = w * g[3 * a + i] * g[3 * b + j];
+        add(vertex[a], vertex[b], block);
+      }
+  }
 };
 
 /// How close the elements of a term come to their limits: max of δ/δU (δ > 0) or δ/δL (δ < 0).

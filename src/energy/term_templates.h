@@ -34,14 +34,7 @@ bool on_continuation(const L& law, double d) {
 }
 // Adds w ∇δ∇δᵀ over the vertices of one element's local gradient, lower blocks only.
 inline void add_outer(const LocalGradient& lg, double w, BlockSink& out) {
-  for (int a = 0; a < lg.count; ++a)
-    for (int b = 0; b < lg.count; ++b) {
-      if (lg.vertex[a] < lg.vertex[b]) continue;
-      double block[9];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) block[3 * i + j] = w * lg.value[3 * a + i] * lg.value[3 * b + j];
-      out.add(lg.vertex[a], lg.vertex[b], block);
-    }
+  out.add_outer(lg.vertex, lg.value, lg.count, w);
 }
 }  // namespace detail
 

@@ -14,8 +14,20 @@ namespace {
 class VertexSink final : public energy::BlockSink {
  public:
   explicit VertexSink(Eigen::SparseMatrix<double>& K) : K_(K) {}
-  void add(int a, int b, const double* m) override {
-    const double v = (m[0] + m[4] + m[8]) / 3.0;
+  void add(int a, int b, const double* m) override { add_trace(a, b, (m[0] + m[4] + m[8]) / 3.0); }
+  // The trace of w g_a g_bᵀ is w g_a·g_b: three products per pair, and no block formed.
+  void add_outer(const int* vertex, const double* g, int count, double w) override {
+    for (int a = 0; a < count; ++a)
+      for (int b = 0; b < count; ++b) {
+        if (vertex[a] < vertex[b]) continue;
+        const double* ga = g + 3 * a;
+        const double* gb = g + 3 * b;
+        add_trace(vertex[a], vertex[b], w * (ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2]) / 3.0);
+      }
+  }
+
+ private:
+  void add_trace(int a, int b, double v) {
     if (double* entry = find(a, b)) {
       *entry += v;
     } else {
@@ -23,8 +35,6 @@ class VertexSink final : public energy::BlockSink {
       *find(b, b) += std::abs(v);
     }
   }
-
- private:
   // Column b holds rows ≥ b, sorted.
   double* find(int a, int b) {
     const int* rows = K_.innerIndexPtr();

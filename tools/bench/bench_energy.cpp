@@ -102,10 +102,13 @@ void terms(benchmark::internal::Benchmark* b) {
       for (int grad : {0, 1}) b->Args({4, form, term, grad});
 }
 
+// A rebuild as the solver repeats it: the pattern's analysis, once per run, is done before the
+// clock starts (timed with it, the level-6 figure was the analysis, its only iteration).
 // Args: level, kind (0 vertex, 1 full).
 void BM_PreconditionerBuild(benchmark::State& state) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
   Preconditioned p(c, state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
+  p.P.rebuild(c.x);
   for (auto _ : state) benchmark::DoNotOptimize(p.P.rebuild(c.x));
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
