@@ -59,6 +59,25 @@ TEST(Measures, BiconcaveDiscHasKnownDiameterAndThicknesses) {
   EXPECT_GT(m.asphericity_gyration, 0.1);
 }
 
+// The SFS is mirror symmetric through z = 0 to the last bit (the icosahedron is, and every step
+// after it acts alike on ±z). One vertex of the upper half, off the extremes, moved up by d then
+// leaves its mirror image and its partner's each d from the nearest vertex: the asymmetry is d/D,
+// to the ~0.3 % by which the move tilts the principal axes that define the mirror plane.
+TEST(Measures, MirrorAsymmetryIsTheDisplacementOfOneVertexOverTheDiameter) {
+  auto s = mesh::stress_free_spheroid(4, 140, 0.94);
+  EXPECT_LT(measure(s).mirror_asymmetry, 1e-15);
+  double zmax = 0;
+  for (std::size_t i = 2; i < s.x.size(); i += 3) zmax = std::max(zmax, s.x[i]);
+  std::size_t moved = 0;
+  for (std::size_t i = 2; i < s.x.size(); i += 3)
+    if (s.x[i] > 0.3 * zmax && s.x[i] < 0.5 * zmax) moved = i;
+  ASSERT_GT(moved, 0u);
+  const double d = 1e-4;
+  s.x[moved] += d;
+  const auto m = measure(s);
+  EXPECT_NEAR(m.mirror_asymmetry * m.diameter, d, 0.01 * d);
+}
+
 }  // namespace
 
 // The table-based hinge angle against atan2 on the unit circle: every angle from −π to π (the

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <vector>
 
 namespace rbc::analysis {
@@ -20,56 +19,110 @@ double deformation_index(const Eigen::Vector3d& I) {
   return (std::pow(I[0] - I[1], 2) + std::pow(I[1] - I[2], 2) + std::pow(I[2] - I[0], 2)) / (2 * s * s);
 }
 
-struct Frame {
-  Eigen::Vector3d centre, u, v, axis;
+// The lines along the disc axis on which the thickness profile is read, against the surface.
+// The faces are binned by the box of their projection onto the (u, v) plane, so that a line tests
+// only the faces of the cell it passes through: a scan of every face for each of the profile's
+// 377 lines took ~0.2 s at 40 962 vertices. Each box is widened by a hair before binning, so a
+// line that the test below lets through a face's edge by rounding still finds the face in its
+// cell: the crossings are those of the full scan, bit for bit.
+class ProfileLines {
+ public:
+  ProfileLines(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d>& local) : mesh_(mesh), local_(local) {
+    for (const auto& p : local) lo_ = lo_.cwiseMin(p.head<2>()), hi_ = hi_.cwiseMax(p.head<2>());
+    side_ = std::max(1, static_cast<int>(std::sqrt(mesh.num_faces() / 2.0)));
+    width_ = ((hi_ - lo_) / side_).cwiseMax(1e-300);
+    const double pad = 1e-9 * (hi_ - lo_).maxCoeff();
+    std::vector<std::array<int, 4>> span(mesh.num_faces());  // i0, i1, j0, j1 of each face
+    start_.assign(static_cast<std::size_t>(side_) * side_ + 1, 0);
+    for (int t = 0; t < mesh.num_faces(); ++t) {
+      Eigen::Vector2d b0 = local[mesh.faces()[t][0]].head<2>(), b1 = b0;
+      for (int v : mesh.faces()[t]) b0 = b0.cwiseMin(local[v].head<2>()), b1 = b1.cwiseMax(local[v].head<2>());
+      const auto [i0, j0] = cell((b0.array() - pad).matrix());
+      const auto [i1, j1] = cell((b1.array() + pad).matrix());
+      span[t] = {i0, i1, j0, j1};
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) ++start_[i * side_ + j + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    faces_.resize(start_.back());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (int t = 0; t < mesh.num_faces(); ++t)
+      for (int i = span[t][0]; i <= span[t][1]; ++i)
+        for (int j = span[t][2]; j <= span[t][3]; ++j) faces_[fill[i * side_ + j]++] = t;
+  }
+
+  // The outermost crossings (bottom, top) of the line along the axis through (a, b) of the (u, v)
+  // plane with the surface; {NaN, NaN} if it crosses fewer than twice.
+  std::pair<double, double> crossings_at(double a, double b) const {
+    double zmin = INFINITY, zmax = -INFINITY;
+    int hits = 0;
+    const auto [i, j] = cell(Eigen::Vector2d(a, b));
+    for (int k = start_[i * side_ + j]; k < start_[i * side_ + j + 1]; ++k) {
+      const mesh::Face& f = mesh_.faces()[faces_[k]];
+      const Eigen::Vector3d &p = local_[f[0]], &q = local_[f[1]], &r = local_[f[2]];
+      const double d = (q.x() - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (q.y() - p.y());
+      if (std::abs(d) < 1e-300) continue;
+      const double s = ((a - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (b - p.y())) / d;
+      const double t = ((q.x() - p.x()) * (b - p.y()) - (a - p.x()) * (q.y() - p.y())) / d;
+      if (s < 0 || t < 0 || s + t > 1) continue;
+      const double z = p.z() + s * (q.z() - p.z()) + t * (r.z() - p.z());
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+      ++hits;
+    }
+    if (hits < 2) return {NAN, NAN};
+    return {zmin, zmax};
+  }
+
+ private:
+  std::pair<int, int> cell(const Eigen::Vector2d& p) const {
+    auto index = [this](double v, int k) {
+      return std::clamp(static_cast<int>(std::floor((v - lo_[k]) / width_[k])), 0, side_ - 1);
+    };
+    return {index(p.x(), 0), index(p.y(), 1)};
+  }
+  const mesh::TriMesh& mesh_;
+  const std::vector<Eigen::Vector3d>& local_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Constant(INFINITY), hi_ = Eigen::Vector2d::Constant(-INFINITY), width_;
+  int side_ = 1;
+  std::vector<int> start_, faces_;  // cell c's faces: faces_[start_[c]] … faces_[start_[c + 1] − 1]
 };
 
-// The outermost crossings (bottom, top) of the line along the axis through (a, b) of the (u, v)
-// plane with the surface; {NaN, NaN} if it crosses fewer than twice.
-std::pair<double, double> crossings_at(const mesh::TriMesh& mesh, const std::vector<Eigen::Vector3d>& local, double a,
-                                       double b) {
-  double zmin = INFINITY, zmax = -INFINITY;
-  int hits = 0;
-  for (const mesh::Face& f : mesh.faces()) {
-    const Eigen::Vector3d &p = local[f[0]], &q = local[f[1]], &r = local[f[2]];
-    const double d = (q.x() - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (q.y() - p.y());
-    if (std::abs(d) < 1e-300) continue;
-    const double s = ((a - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (b - p.y())) / d;
-    const double t = ((q.x() - p.x()) * (b - p.y()) - (a - p.x()) * (q.y() - p.y())) / d;
-    if (s < 0 || t < 0 || s + t > 1) continue;
-    const double z = p.z() + s * (q.z() - p.z()) + t * (r.z() - p.z());
-    zmin = std::min(zmin, z);
-    zmax = std::max(zmax, z);
-    ++hits;
-  }
-  if (hits < 2) return {NAN, NAN};
-  return {zmin, zmax};
-}
-
-// Largest distance from a point of `pts` mirrored through z = 0 to the nearest point of `pts`
-// (a uniform grid keeps it near-linear in #V).
+// Largest distance from a point of `pts` mirrored through z = 0 to the nearest point of `pts`.
+// The points are binned in a uniform grid of ~#V cells (a dense array: looking the cells up in a
+// std::map took ~0.3 s at 40 962 vertices); a mirrored point's nearest is sought in the 5×5×5
+// cells around its own, widened ring by ring while none is found.
 double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
   Eigen::Vector3d lo = pts[0], hi = pts[0];
   for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double cell = std::max((hi - lo).maxCoeff() / std::cbrt(static_cast<double>(pts.size())), 1e-12);
   auto key = [&](const Eigen::Vector3d& p, int k) { return static_cast<long>(std::floor((p[k] - lo[k]) / cell)); };
-  std::map<std::array<long, 3>, std::vector<int>> grid;
+  const std::array<long, 3> dim = {key(hi, 0) + 1, key(hi, 1) + 1, key(hi, 2) + 1};
+  auto flat = [&dim](long i, long j, long k) {
+    return i < 0 || j < 0 || k < 0 || i >= dim[0] || j >= dim[1] || k >= dim[2] ? -1 : (i * dim[1] + j) * dim[2] + k;
+  };
+  std::vector<int> start(static_cast<std::size_t>(dim[0] * dim[1] * dim[2]) + 1, 0), in_cell(pts.size());
+  for (const auto& p : pts) ++start[flat(key(p, 0), key(p, 1), key(p, 2)) + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (int i = 0; i < static_cast<int>(pts.size()); ++i)
-    grid[{key(pts[i], 0), key(pts[i], 1), key(pts[i], 2)}].push_back(i);
+    in_cell[fill[flat(key(pts[i], 0), key(pts[i], 1), key(pts[i], 2))]++] = i;
   double worst = 0;
   for (const auto& p : pts) {
     const Eigen::Vector3d q(p.x(), p.y(), -p.z());
+    const long qi = key(q, 0), qj = key(q, 1), qk = key(q, 2);
     double best = INFINITY;
-    for (int r = 1; best == INFINITY || r <= 2; ++r) {  // widen until something is found, then one ring more
+    auto scan = [&](long r) {
       for (long i = -r; i <= r; ++i)
         for (long j = -r; j <= r; ++j)
           for (long k = -r; k <= r; ++k) {
-            auto it = grid.find({key(q, 0) + i, key(q, 1) + j, key(q, 2) + k});
-            if (it == grid.end()) continue;
-            for (int v : it->second) best = std::min(best, (pts[v] - q).norm());
+            const long c = flat(qi + i, qj + j, qk + k);
+            if (c < 0) continue;
+            for (int n = start[c]; n < start[c + 1]; ++n) best = std::min(best, (pts[in_cell[n]] - q).norm());
           }
-      if (r > 64) break;
-    }
+    };
+    scan(2);
+    for (long r = 3; best == INFINITY && r <= 65; ++r) scan(r);
     worst = std::max(worst, best);
   }
   return worst;
@@ -136,6 +189,7 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
   // Thickness profile t(ρ), averaged over 8 azimuths; h_max its maximum, h_min its minimum inside
   // the radius of that maximum (the dimple; for a convex shape the centre).
   constexpr int kRadii = 48, kAzimuths = 8;
+  const ProfileLines lines(mesh, local);
   std::vector<double> profile(kRadii, -1.0), top(kRadii, NAN), bottom(kRadii, NAN);
   for (int k = 0; k < kRadii; ++k) {
     const double rho = 0.98 * rmax * k / (kRadii - 1);
@@ -143,7 +197,7 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
     int count = 0;
     for (int a = 0; a < (k == 0 ? 1 : kAzimuths); ++a) {
       const double phi = 2 * M_PI * a / kAzimuths;
-      const auto [z0, z1] = crossings_at(mesh, local, rho * std::cos(phi), rho * std::sin(phi));
+      const auto [z0, z1] = lines.crossings_at(rho * std::cos(phi), rho * std::sin(phi));
       if (std::isfinite(z0)) sum += z1 - z0, zt += z1, zb += z0, ++count;
     }
     if (count) profile[k] = sum / count, top[k] = zt / count, bottom[k] = zb / count;

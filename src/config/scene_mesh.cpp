@@ -84,7 +84,9 @@ SceneMeshes build_meshes(const Scene& s, const std::string& mesh_override) {
   }
   if (s.start.perturb > 0) mesh::perturb(start, s.start.perturb, static_cast<std::uint64_t>(s.start.seed));
   mesh::check_geometry(ref.mesh, start, "start mesh");
-  if (!s.start.allow_self_intersection) check_embedded(ref.mesh, start, "start mesh");
+  // A start that is the reference itself (the default) was checked above: at 40 962 vertices a
+  // second search took 0.12 s.
+  if (!s.start.allow_self_intersection && start != ref.x) check_embedded(ref.mesh, start, "start mesh");
   return {std::move(ref), std::move(start)};
 }
 

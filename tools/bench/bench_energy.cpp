@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "analysis/shape_measures.h"
 #include "energy/model.h"
 #include "mesh/shapes.h"
 #include "solver/preconditioner.h"
@@ -148,8 +149,19 @@ void BM_VertexFactorisation(benchmark::State& state) {
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
 
+// The shape measures every run folder's summary reports (thickness profile, mirror asymmetry,
+// …), at levels 3–7: linear in the mesh, or the write phase of a large run grows with it.
+void BM_MeasureShape(benchmark::State& state) {
+  const Case& c = case_at(static_cast<int>(state.range(0)));
+  geometry::Geometry g(c.sfs.mesh);
+  g.update(c.x, geometry::kAngles | geometry::kVolume);
+  for (auto _ : state) benchmark::DoNotOptimize(analysis::measure_shape(g, 0.002, 0).h_min);
+  per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
 }  // namespace
 
+BENCHMARK(BM_MeasureShape)->ArgName("level")->DenseRange(3, 7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VertexFactorisation)
     ->ArgNames({"level", "eigen"})
     ->ArgsProduct({{3, 4, 5, 6, 7}, {0, 1}})
