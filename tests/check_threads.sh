@@ -21,9 +21,14 @@ assert t["slurm"] == {"count": 3, "reason": "SLURM_CPUS_PER_TASK"}, t["slurm"]
 assert 1 <= t["load"]["count"] <= cores and t["load"]["reason"].startswith(f"{cores} cores, "), t["load"]
 print("threads:", t["load"])
 PY
-# OpenMP waits passively unless told otherwise (libgomp's own report of its settings).
-env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=true "$exe" --version 2>&1 | grep -q "OMP_WAIT_POLICY = 'PASSIVE'" ||
-  { echo "default wait policy is not passive"; exit 1; }
-OMP_WAIT_POLICY=active OMP_DISPLAY_ENV=true "$exe" --version 2>&1 | grep -q "OMP_WAIT_POLICY = 'ACTIVE'" ||
-  { echo "OMP_WAIT_POLICY=active not honoured"; exit 1; }
+# OpenMP waits passively unless told otherwise. libgomp reports its settings at start; the last
+# report is the running process's (a run with threads and no policy starts itself again). Its
+# OMP_WAIT_POLICY line reads 'PASSIVE' for an unset policy too, so the spin count is checked:
+# 0 when passive, 300000 when unset, 30000000000 when active.
+spin() {
+  env "$@" OMP_NUM_THREADS=2 OMP_DISPLAY_ENV=verbose "$exe" --version 2>&1 |
+    sed -n "s/.*GOMP_SPINCOUNT = '\([0-9]*\)'.*/\1/p" | tail -n 1
+}
+[ "$(spin -u OMP_WAIT_POLICY)" = 0 ] || { echo "default wait policy is not passive: spin $(spin -u OMP_WAIT_POLICY)"; exit 1; }
+[ "$(spin OMP_WAIT_POLICY=active)" = 30000000000 ] || { echo "OMP_WAIT_POLICY=active not honoured"; exit 1; }
 echo "thread choices recorded"

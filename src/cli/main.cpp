@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <map>
 
+#include <unistd.h>
+
 #include "app/commands.h"
 #include "util/error.h"
 #include "util/threads.h"
@@ -12,16 +14,20 @@
 
 namespace {
 
-// OpenMP's idle threads sleep rather than spin unless the user says otherwise: a spinning thread
-// takes a core from whatever else starts on the machine during a run. libgomp reads
-// OMP_WAIT_POLICY once, in its own initialiser, so the default is set from .preinit_array, which
-// runs before any shared library's initialisers. Measured at level 5 on a quiet machine with two
-// threads: 1.97 s passive against 1.90 s spinning (medians of three).
-void passive_openmp_by_default(int, char**, char**) {
-  ::setenv("OMP_WAIT_POLICY", "passive", 0);
+// OpenMP's idle threads sleep rather than spin unless the user says otherwise: between parallel
+// loops libgomp's default spins 300 000 times (~3 ms) before it sleeps, and a run's serial parts
+// (the gradient scatter, the factorisations) are shorter than that, so the idle thread keeps a
+// core busy through the whole solve, taking it from whatever starts on the machine later.
+// libgomp reads OMP_WAIT_POLICY once, while the program loads, and nothing changes it afterwards.
+// (Setting it from .preinit_array, tried before, does not work: the C library's start-up, which
+// runs later, resets the environment to the one the process was given; `OMP_DISPLAY_ENV=verbose`
+// showed GOMP_SPINCOUNT = '300000'.) So a run that will use threads and finds the variable unset
+// sets it and starts itself again, at the cost of one more process start (~10 ms).
+void passive_openmp_by_default(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || rbc::threads::chosen().threads < 2) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::execv("/proc/self/exe", argv);  // returns only if it failed: the run then goes on as it is
 }
-[[gnu::section(".preinit_array"), gnu::used]] void (*const passive_openmp)(int, char**,
-                                                                           char**) = passive_openmp_by_default;
 
 void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) {
   cmd->add_option("scene", a.scene, "scene file (TOML); omitted: the built-in defaults (rbcshape config --defaults)");
@@ -35,6 +41,7 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 int main(int argc, char** argv) {
   using namespace rbc::app;
   rbc::threads::choose();  // before any mesh's loops are set up
+  passive_openmp_by_default(argv);
   CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
   app.set_version_flag("--version", rbc::version());
   app.require_subcommand(1);
