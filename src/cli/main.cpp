@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <map>
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include "app/commands.h"
@@ -29,6 +30,18 @@ void passive_openmp_by_default(char** argv) {
   ::execv("/proc/self/exe", argv);  // returns only if it failed: the run then goes on as it is
 }
 
+// The C library gives blocks of 128 kB and more their own mappings and returns them at free, and
+// trims the heap's free top: so the vectors a solve allocates and frees again (a CHOLMOD
+// transpose at each factorisation, the rank-one columns, the certificate's blocks) land on fresh
+// pages each time, and on this machine, a virtual one, each first touch of a page costs ~11 µs.
+// Kept in the heap instead, they are reused. The level-4 run with its certificate: 7634 against
+// 4820 page faults, 0.41 against 0.38 s (solve 0.178 against 0.171 s, certificate 0.155 against
+// 0.140 s; three runs each); level 5 in the solver 1.02 against 0.98 s; peak memory 1–5 % more.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest the C library accepts
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) {
   cmd->add_option("scene", a.scene, "scene file (TOML); omitted: the built-in defaults (rbcshape config --defaults)");
   cmd->add_option("--set", a.overrides, "override a config key, e.g. --set mesh.level=5 (repeatable)");
@@ -40,6 +53,7 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 
 int main(int argc, char** argv) {
   using namespace rbc::app;
+  keep_freed_memory();
   rbc::threads::choose();  // before any mesh's loops are set up
   passive_openmp_by_default(argv);
   CLI::App app{"rbcshape: equilibrium shapes of red blood cells on triangle meshes (Tan's nonlinear ADE model)"};
