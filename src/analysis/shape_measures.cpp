@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "util/bins.h"
+
 namespace rbc::analysis {
 
 using geometry::Geometry;
@@ -33,22 +35,17 @@ class ProfileLines {
     width_ = ((hi_ - lo_) / side_).cwiseMax(1e-300);
     const double pad = 1e-9 * (hi_ - lo_).maxCoeff();
     std::vector<std::array<int, 4>> span(mesh.num_faces());  // i0, i1, j0, j1 of each face
-    start_.assign(static_cast<std::size_t>(side_) * side_ + 1, 0);
     for (int t = 0; t < mesh.num_faces(); ++t) {
       Eigen::Vector2d b0 = local[mesh.faces()[t][0]].head<2>(), b1 = b0;
       for (int v : mesh.faces()[t]) b0 = b0.cwiseMin(local[v].head<2>()), b1 = b1.cwiseMax(local[v].head<2>());
       const auto [i0, j0] = cell((b0.array() - pad).matrix());
       const auto [i1, j1] = cell((b1.array() + pad).matrix());
       span[t] = {i0, i1, j0, j1};
-      for (int i = i0; i <= i1; ++i)
-        for (int j = j0; j <= j1; ++j) ++start_[i * side_ + j + 1];
     }
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    faces_.resize(start_.back());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (int t = 0; t < mesh.num_faces(); ++t)
+    faces_ = Bins(static_cast<long>(side_) * side_, mesh.num_faces(), [&](int t, auto add) {
       for (int i = span[t][0]; i <= span[t][1]; ++i)
-        for (int j = span[t][2]; j <= span[t][3]; ++j) faces_[fill[i * side_ + j]++] = t;
+        for (int j = span[t][2]; j <= span[t][3]; ++j) add(i * side_ + j);
+    });
   }
 
   // The outermost crossings (bottom, top) of the line along the axis through (a, b) of the (u, v)
@@ -57,8 +54,8 @@ class ProfileLines {
     double zmin = INFINITY, zmax = -INFINITY;
     int hits = 0;
     const auto [i, j] = cell(Eigen::Vector2d(a, b));
-    for (int k = start_[i * side_ + j]; k < start_[i * side_ + j + 1]; ++k) {
-      const mesh::Face& f = mesh_.faces()[faces_[k]];
+    for (int k = faces_.begin[i * side_ + j]; k < faces_.begin[i * side_ + j + 1]; ++k) {
+      const mesh::Face& f = mesh_.faces()[faces_.items[k]];
       const Eigen::Vector3d &p = local_[f[0]], &q = local_[f[1]], &r = local_[f[2]];
       const double d = (q.x() - p.x()) * (r.y() - p.y()) - (r.x() - p.x()) * (q.y() - p.y());
       if (std::abs(d) < 1e-300) continue;
@@ -85,7 +82,7 @@ class ProfileLines {
   const std::vector<Eigen::Vector3d>& local_;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Constant(INFINITY), hi_ = Eigen::Vector2d::Constant(-INFINITY), width_;
   int side_ = 1;
-  std::vector<int> start_, faces_;  // cell c's faces: faces_[start_[c]] … faces_[start_[c + 1] − 1]
+  Bins faces_;  // by cell
 };
 
 // Largest distance from a point of `pts` mirrored through z = 0 to the nearest point of `pts`.
@@ -101,12 +98,8 @@ double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
   auto flat = [&dim](long i, long j, long k) {
     return i < 0 || j < 0 || k < 0 || i >= dim[0] || j >= dim[1] || k >= dim[2] ? -1 : (i * dim[1] + j) * dim[2] + k;
   };
-  std::vector<int> start(static_cast<std::size_t>(dim[0] * dim[1] * dim[2]) + 1, 0), in_cell(pts.size());
-  for (const auto& p : pts) ++start[flat(key(p, 0), key(p, 1), key(p, 2)) + 1];
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int i = 0; i < static_cast<int>(pts.size()); ++i)
-    in_cell[fill[flat(key(pts[i], 0), key(pts[i], 1), key(pts[i], 2))]++] = i;
+  const Bins grid(dim[0] * dim[1] * dim[2], static_cast<int>(pts.size()),
+                  [&](int i, auto add) { add(flat(key(pts[i], 0), key(pts[i], 1), key(pts[i], 2))); });
   double worst = 0;
   for (const auto& p : pts) {
     const Eigen::Vector3d q(p.x(), p.y(), -p.z());
@@ -118,7 +111,8 @@ double mirror_distance(const std::vector<Eigen::Vector3d>& pts) {
           for (long k = -r; k <= r; ++k) {
             const long c = flat(qi + i, qj + j, qk + k);
             if (c < 0) continue;
-            for (int n = start[c]; n < start[c + 1]; ++n) best = std::min(best, (pts[in_cell[n]] - q).norm());
+            for (int n = grid.begin[c]; n < grid.begin[c + 1]; ++n)
+              best = std::min(best, (pts[grid.items[n]] - q).norm());
           }
     };
     scan(2);

@@ -6,6 +6,7 @@
 
 #include "geometry/point_triangle.h"
 #include "geometry/segment_segment.h"
+#include "util/bins.h"
 
 namespace rbc::energy {
 namespace {
@@ -21,7 +22,7 @@ double d2phi(double s) {
   return 2 / (s * s * s) - 2;
 }
 
-// Items (faces or edges) binned by the cell of their centre (a counting sort: cell_begin/items) on
+// Items (faces or edges) binned by the cell of their centre (util/bins.h) on
 // a grid whose cells are at least `min_cell` wide: with min_cell = δ + the reaches of both sides of
 // a pair (centre-to-corner distances), an item within δ of a point or of another item lies in its
 // cell or one of the 26 neighbours. Cells are widened if need be so that there are at most ~4 per
@@ -29,7 +30,7 @@ double d2phi(double s) {
 struct CellGrid {
   double origin[3], cell;
   long dims[3];
-  std::vector<int> cell_begin, items;
+  Bins cells;
 
   long key(long i, long j, long k) const { return (i * dims[1] + j) * dims[2] + k; }
   std::array<long, 3> cell_of(const double* p) const {
@@ -45,7 +46,7 @@ struct CellGrid {
       for (long j = std::max(0L, c[1] - 1); j <= std::min(dims[1] - 1, c[1] + 1); ++j)
         for (long k = std::max(0L, c[2] - 1); k <= std::min(dims[2] - 1, c[2] + 1); ++k) {
           const long at = key(i, j, k);
-          for (int e = cell_begin[at]; e < cell_begin[at + 1]; ++e) f(items[e]);
+          for (int e = cells.begin[at]; e < cells.begin[at + 1]; ++e) f(cells.items[e]);
         }
   }
   // Calls f(a, b) once for every two items in one cell or in neighbouring cells: each cell with
@@ -57,15 +58,15 @@ struct CellGrid {
       for (long j = 0; j < dims[1]; ++j)
         for (long k = 0; k < dims[2]; ++k) {
           const long at = key(i, j, k);
-          for (int e = cell_begin[at]; e < cell_begin[at + 1]; ++e) {
-            for (int o = e + 1; o < cell_begin[at + 1]; ++o) f(items[e], items[o]);
+          for (int e = cells.begin[at]; e < cells.begin[at + 1]; ++e) {
+            for (int o = e + 1; o < cells.begin[at + 1]; ++o) f(cells.items[e], cells.items[o]);
             for (long di = 0; di <= 1; ++di)
               for (long dj = di ? -1 : 0; dj <= 1; ++dj)
                 for (long dk = di || dj ? -1 : 1; dk <= 1; ++dk) {
                   const long ni = i + di, nj = j + dj, nk = k + dk;
                   if (nj < 0 || nk < 0 || ni >= dims[0] || nj >= dims[1] || nk >= dims[2]) continue;
                   const long next = key(ni, nj, nk);
-                  for (int o = cell_begin[next]; o < cell_begin[next + 1]; ++o) f(items[e], items[o]);
+                  for (int o = cells.begin[next]; o < cells.begin[next + 1]; ++o) f(cells.items[e], cells.items[o]);
                 }
           }
         }
@@ -77,24 +78,18 @@ CellGrid bin(const std::vector<double>& centre, double min_cell, const double lo
   const int n_items = static_cast<int>(centre.size() / 3);
   for (int k = 0; k < 3; ++k) grid.origin[k] = lo[k];
   grid.cell = min_cell;
-  auto cells = [&] {
+  auto count_cells = [&] {
     long n = 1;
     for (int k = 0; k < 3; ++k) n *= grid.dims[k] = static_cast<long>((hi[k] - lo[k]) / grid.cell) + 1;
     return n;
   };
-  while (cells() > 4L * n_items + 64) grid.cell *= 1.25;
-  const long n = cells();
-  grid.cell_begin.assign(n + 1, 0);
+  while (count_cells() > 4L * n_items + 64) grid.cell *= 1.25;
   std::vector<long> key_of(n_items);
   for (int t = 0; t < n_items; ++t) {
     const std::array<long, 3> c = grid.cell_of(&centre[3 * t]);
     key_of[t] = grid.key(c[0], c[1], c[2]);
-    ++grid.cell_begin[key_of[t] + 1];
   }
-  for (long k = 0; k < n; ++k) grid.cell_begin[k + 1] += grid.cell_begin[k];
-  grid.items.resize(n_items);
-  std::vector<int> fill(grid.cell_begin.begin(), grid.cell_begin.end() - 1);
-  for (int t = 0; t < n_items; ++t) grid.items[fill[key_of[t]]++] = t;
+  grid.cells = Bins(count_cells(), n_items, [&key_of](int t, auto add) { add(key_of[t]); });
   return grid;
 }
 
