@@ -31,6 +31,9 @@ add_library(rbc_core STATIC
   ${RBC_VERSION_SOURCE}
 )
 add_dependencies(rbc_core rbc_git_describe)
+# The geometry's square roots never see a negative argument and nothing reads errno after them:
+# without errno they need no branch, and the update's stages of them run in SIMD lanes.
+set_source_files_properties(geometry/geometry.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
 if(RBC_OPENMP)

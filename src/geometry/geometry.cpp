@@ -9,6 +9,8 @@
 namespace rbc::geometry {
 namespace {
 
+constexpr int kBatch = 128;
+
 inline void sub(const double* a, const double* b, double* out) {
   out[0] = a[0] - b[0], out[1] = a[1] - b[1], out[2] = a[2] - b[2];
 }
@@ -49,7 +51,8 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       normal_(3 * mesh.num_faces()),
       area_(mesh.num_faces()),
       inv_twice_area_(mesh.num_faces()),
-      theta_(mesh.num_edges()) {
+      theta_(mesh.num_edges()),
+      inv_edge_area_(mesh.num_edges()) {
   for (int j = 0; j < mesh.num_edges(); ++j) {
     const mesh::Edge& E = mesh.edges()[j];
     ends_[j] = {E.v1, E.v2}, wing_faces_[j] = {E.fa, E.fb};
@@ -66,38 +69,71 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
   computed_ |= kCoordinates;                                                  // x_ is always current
   const auto& faces = mesh_.faces();
-  if (needs & kLengths)
-    parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
-      double* e = &unit_[3 * j];
-      sub(&x[3 * ends_[j][1]], &x[3 * ends_[j][0]], e);
-      const double l = std::sqrt(dot(e, e)), inv = 1.0 / l;
-      len_[j] = l, inv_len_[j] = inv;
-      e[0] *= inv, e[1] *= inv, e[2] *= inv;
+  // Both passes go through their elements in batches, one stage at a time (the gathers, then every
+  // square root, then every reciprocal): the square root and the division of one element form a
+  // long dependent chain, and contiguous stages of them run in SIMD lanes.
+  if (needs & kLengths) {
+    const int n = mesh_.num_edges(), batches = (n + kBatch - 1) / kBatch;
+    parallel::for_each(batches, parallel_, [&](int b) {
+      const int first = b * kBatch, m = std::min(kBatch, n - first);
+      double* e = &unit_[3 * first];
+      double* l = &len_[first];
+      double* inv = &inv_len_[first];
+      for (int i = 0; i < m; ++i) {
+        sub(&x[3 * ends_[first + i][1]], &x[3 * ends_[first + i][0]], &e[3 * i]);
+        l[i] = dot(&e[3 * i], &e[3 * i]);
+      }
+      for (int i = 0; i < m; ++i) l[i] = std::sqrt(l[i]);
+      for (int i = 0; i < m; ++i) inv[i] = 1.0 / l[i];
+      for (int i = 0; i < m; ++i) e[3 * i] *= inv[i], e[3 * i + 1] *= inv[i], e[3 * i + 2] *= inv[i];
     });
+  }
   if (needs & (kAreas | kVolume)) {
-    const double vol = parallel::sum(mesh_.num_faces(), parallel_, [&](int t) {
-      const double *p = &x[3 * faces[t][0]], *q = &x[3 * faces[t][1]], *r = &x[3 * faces[t][2]];
-      double u[3], w[3], n[3], qr[3];
-      sub(q, p, u);
-      sub(r, p, w);
-      cross(u, w, n);
-      const double nn = std::sqrt(dot(n, n));
-      area_[t] = 0.5 * nn;
-      const double inv = 1.0 / nn;
-      inv_twice_area_[t] = inv;
-      for (int k = 0; k < 3; ++k) normal_[3 * t + k] = n[k] * inv;
-      cross(q, r, qr);
-      return dot(p, qr);
+    const int n = mesh_.num_faces();
+    const double vol = parallel::sum_ranges(n, parallel_, [&](int begin, int end) {
+      double s = 0, nn[kBatch];
+      for (int first = begin; first < end; first += kBatch) {
+        const int m = std::min(kBatch, end - first);
+        double* nrm = &normal_[3 * first];
+        double* a = &area_[first];
+        double* inv = &inv_twice_area_[first];
+        for (int i = 0; i < m; ++i) {
+          const mesh::Face& f = faces[first + i];
+          const double *p = &x[3 * f[0]], *q = &x[3 * f[1]], *r = &x[3 * f[2]];
+          double u[3], w[3], qr[3];
+          sub(q, p, u);
+          sub(r, p, w);
+          cross(u, w, &nrm[3 * i]);
+          nn[i] = dot(&nrm[3 * i], &nrm[3 * i]);
+          cross(q, r, qr);
+          s += dot(p, qr);
+        }
+        for (int i = 0; i < m; ++i) nn[i] = std::sqrt(nn[i]);
+        for (int i = 0; i < m; ++i) a[i] = 0.5 * nn[i], inv[i] = 1.0 / nn[i];
+        for (int i = 0; i < m; ++i) nrm[3 * i] *= inv[i], nrm[3 * i + 1] *= inv[i], nrm[3 * i + 2] *= inv[i];
+      }
+      return s;
     });
     volume_ = vol / 6.0;
   }
-  if (needs & kAngles)
-    parallel::for_each(mesh_.num_edges(), parallel_, [&](int j) {
-      const double *na = &normal_[3 * wing_faces_[j][0]], *nb = &normal_[3 * wing_faces_[j][1]];
-      double c[3];
-      cross(na, nb, c);
-      theta_[j] = hinge_angle(dot(c, &unit_[3 * j]), dot(na, nb));
+  if (needs & kAngles) {
+    const int n = mesh_.num_edges(), batches = (n + kBatch - 1) / kBatch;
+    parallel::for_each(batches, parallel_, [&](int b) {
+      const int first = b * kBatch, m = std::min(kBatch, n - first);
+      double sine[kBatch], cosine[kBatch], t[kBatch], wings[kBatch];
+      for (int i = 0; i < m; ++i) {
+        const int j = first + i, fa = wing_faces_[j][0], fb = wing_faces_[j][1];
+        const double *na = &normal_[3 * fa], *nb = &normal_[3 * fb];
+        double c[3];
+        cross(na, nb, c);
+        sine[i] = dot(c, &unit_[3 * j]), cosine[i] = dot(na, nb);
+        wings[i] = area_[fa] + area_[fb];
+      }
+      for (int i = 0; i < m; ++i) t[i] = hinge_quotient(sine[i], cosine[i]);
+      for (int i = 0; i < m; ++i) inv_edge_area_[first + i] = 3.0 / wings[i];
+      for (int i = 0; i < m; ++i) theta_[first + i] = hinge_angle(sine[i], cosine[i], t[i]);
     });
+  }
 }
 
 double Geometry::total_area() const {

@@ -50,8 +50,8 @@ class Geometry {
   double area(int t) const { return area_[t]; }
   /// Edge area a_j^s = (a_A + a_B)/3 (docs/model.md §3; Σ_j a_j^s = A).
   double edge_area(int j) const { return (area_[wing_faces_[j][0]] + area_[wing_faces_[j][1]]) / 3.0; }
-  /// 1/a_j^s, with one division.
-  double inverse_edge_area(int j) const { return 3.0 / (area_[wing_faces_[j][0]] + area_[wing_faces_[j][1]]); }
+  /// 1/a_j^s (needs kAngles: the angle pass, which the bending terms need anyway, takes it).
+  double inverse_edge_area(int j) const { return inv_edge_area_[j]; }
   double total_area() const;
   /// l̄ = Σ l_j / #E (needs kLengths).
   double mean_length() const;
@@ -81,7 +81,7 @@ class Geometry {
   // anyway: backprop then multiplies (a division costs the core as much as a dozen products).
   std::vector<double> len_, inv_len_, unit_;            // per edge: l, 1/l, ê (3)
   std::vector<double> normal_, area_, inv_twice_area_;  // per face: unit normal n (3), a, 1/(2a)
-  std::vector<double> theta_;                           // per edge
+  std::vector<double> theta_, inv_edge_area_;           // per edge: θ, 1/a^s
   double volume_ = 0;
 };
 

@@ -43,4 +43,13 @@ inline double hinge_angle(double s, double c) {
   return c >= 0 ? 2 * kAtan(s / (1 + c)) : std::atan2(s, c);
 }
 
+/// The same from a quotient the caller took, t = s/(1 + max(c, 0)) (used only where c ≥ 0; the
+/// max keeps it finite at c = −1): a batch of hinges then divides in one stage, in SIMD lanes.
+inline double hinge_quotient(double s, double c) {
+  return s / (1 + std::max(c, 0.0));
+}
+inline double hinge_angle(double s, double c, double t) {
+  return c >= 0 ? 2 * kAtan(t) : std::atan2(s, c);
+}
+
 }  // namespace rbc::geometry
