@@ -99,3 +99,16 @@ TEST(HingeAngle, MatchesAtan2OnTheUnitCircle) {
   }
   EXPECT_EQ(rbc::geometry::hinge_angle(0.0, 1.0), 0.0);
 }
+
+// The batched form (the caller's quotient, geometry.cpp) is the one-hinge form bit for bit, and its
+// quotient stays finite where the hinge folds flat (c = −1, where the atan2 fallback is used).
+TEST(HingeAngle, FromTheCallersQuotientIsTheSameAngle) {
+  for (int i = -2000; i <= 2000; ++i) {
+    const double theta = M_PI * i / 2000.0;
+    const double s = std::sin(theta), c = std::cos(theta);
+    EXPECT_EQ(rbc::geometry::hinge_angle(s, c, rbc::geometry::hinge_quotient(s, c)), rbc::geometry::hinge_angle(s, c))
+        << theta;
+  }
+  EXPECT_TRUE(std::isfinite(rbc::geometry::hinge_quotient(0.0, -1.0)));
+  EXPECT_EQ(rbc::geometry::hinge_angle(0.0, -1.0, rbc::geometry::hinge_quotient(0.0, -1.0)), M_PI);
+}
