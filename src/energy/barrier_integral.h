@@ -77,7 +77,8 @@ class BarrierIntegral {
     return d * d * psi;
   }
   double phi_series(double d) const;
-  double phi_closed(double d) const;
+  // Pure (no side effects): a caller that drops U, such as the Gauss–Newton blocks, drops the call.
+  [[gnu::pure]] double phi_closed(double d) const;
   /// The radius within which phi() uses the table.
   double series_radius() const { return series_radius_; }
 

@@ -71,12 +71,15 @@ struct LinearLaw {
 class BarrierLaw {
  public:
   BarrierLaw(double khat, double lower, double upper, int n, bool continued, double fraction = 0.98);
-  LawValue operator()(double d) const {
+  // Always inlined, so that a caller using only U′ and U″ (the Gauss–Newton blocks) drops U.
+  [[gnu::always_inline]] LawValue operator()(double d) const {
     LawValue v;
     if (cont_.extend(d, v)) return v;
     return pure(d);
   }
-  LawValue pure(double d) const { return {khat_ * phi_.phi(d), khat_ * phi_.force(d), khat_ * phi_.stiffness(d)}; }
+  [[gnu::always_inline]] LawValue pure(double d) const {
+    return {khat_ * phi_.phi(d), khat_ * phi_.force(d), khat_ * phi_.stiffness(d)};
+  }
   double lower() const { return phi_.lower(); }
   double upper() const { return phi_.upper(); }
   double khat() const { return khat_; }

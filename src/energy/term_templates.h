@@ -64,19 +64,7 @@ class ElementTermOf final : public Term {
   }
 
   void gauss_newton(const Geometry& g, BlockSink& out) const override {
-    for (int e = 0; e < measure_.count(); ++e) {
-      const LawValue v = energy::evaluate(law_, measure_.delta(g, e));
-      // A measure that states its own curvature (springs) adds U′∇²δ where that is positive
-      // semi-definite (U′ > 0): under tension it is what holds the surface transversally.
-      if constexpr (requires(const M& m) { m.add_curvature(g, e, 0.0, out); })
-        if (const double c = weight(e) * v.du; c > 0) measure_.add_curvature(g, e, c, out);
-      const double w = weight(e) * std::max(0.0, v.d2u);
-      if (w == 0) continue;
-      LocalGradient lg;
-      LocalGradientSink sink{g, lg};
-      measure_.chain(g, e, 1.0, sink);
-      detail::add_outer(lg, w, out);
-    }
+    std::visit([&](const auto& law) { blocks(law, g, out); }, law_);
   }
 
   LimitUsage limit_usage(const Geometry& g) const override {
@@ -90,6 +78,25 @@ class ElementTermOf final : public Term {
   }
 
  private:
+  // One law dispatch for all elements, as in run(): inlined, the law's value U, which no block
+  // needs, is not computed.
+  template <class L>
+  void blocks(const L& law, const Geometry& g, BlockSink& out) const {
+    for (int e = 0; e < measure_.count(); ++e) {
+      const LawValue v = law(measure_.delta(g, e));
+      // A measure that states its own curvature (springs) adds U′∇²δ where that is positive
+      // semi-definite (U′ > 0): under tension it is what holds the surface transversally.
+      if constexpr (requires(const M& m) { m.add_curvature(g, e, 0.0, out); })
+        if (const double c = weight(e) * v.du; c > 0) measure_.add_curvature(g, e, c, out);
+      const double w = weight(e) * std::max(0.0, v.d2u);
+      if (w == 0) continue;
+      LocalGradient lg;
+      LocalGradientSink sink{g, lg};
+      measure_.chain(g, e, 1.0, sink);
+      detail::add_outer(lg, w, out);
+    }
+  }
+
   // Each element writes only its own adjoint entries, so the loop may run in parallel; an
   // element past a limit makes the sum +inf, and the first such element is then named.
   //
