@@ -128,15 +128,19 @@ namespace {
 
 // Centroid c and gyration tensor G = (1/#V) Σ (x_i − c)(x_i − c)ᵀ of the vertices.
 std::pair<Eigen::Vector3d, Eigen::Matrix3d> gyration(std::span<const double> x) {
+  // Sums first, one scaling at the end: the monitor takes this at every iteration.
   const int nv = static_cast<int>(x.size() / 3);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) / nv;
-  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < nv; ++i) c += Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  c /= nv;
+  double s[6] = {0, 0, 0, 0, 0, 0};  // xx, yy, zz, xy, xz, yz
   for (int i = 0; i < nv; ++i) {
-    const Eigen::Vector3d r = Eigen::Vector3d(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
-    G += r * r.transpose() / nv;
+    const double r0 = x[3 * i] - c[0], r1 = x[3 * i + 1] - c[1], r2 = x[3 * i + 2] - c[2];
+    s[0] += r0 * r0, s[1] += r1 * r1, s[2] += r2 * r2, s[3] += r0 * r1, s[4] += r0 * r2, s[5] += r1 * r2;
   }
-  return {c, G};
+  Eigen::Matrix3d G;
+  G << s[0], s[3], s[4], s[3], s[1], s[5], s[4], s[5], s[2];
+  return {c, G / nv};
 }
 
 }  // namespace

@@ -59,9 +59,10 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   r.delta_a_prime = geom_now.delta_a_prime(p.D0, p.diad_smoothing);
   const int ne = problem_.mesh().num_edges();
   for (int j = 0; j < ne; ++j) {
-    r.mean_length += geom_now.length(j) / ne;
-    r.mean_curvature += geom_now.angle(j) * geom_now.length(j) / geom_now.edge_area(j) / ne;
+    r.mean_length += geom_now.length(j);
+    r.mean_curvature += geom_now.angle(j) * geom_now.length(j) * geom_now.inverse_edge_area(j);
   }
+  r.mean_length /= ne, r.mean_curvature /= ne;
   r.mean_area = r.area / problem_.mesh().num_faces();
   r.asphericity = analysis::asphericity(x);
   return r;
