@@ -271,3 +271,20 @@ TEST(Solvers, AllFourAgreeOnASphereDeflatedToVPointEight) {
 }
 
 }  // namespace
+
+// The solvers' dot product sums in four interleaved partial sums (solver.h): element i goes to sum
+// i mod 4, the tail to sum 0, and the sums are added as (s0 + s1) + (s2 + s3). Its SIMD form must
+// give exactly that, at every length and at an address that is not 16-byte aligned.
+TEST(Solvers, DotProductIsTheFourPartialSumsBitForBit) {
+  std::vector<double> a(40), b(40);
+  for (int i = 0; i < 40; ++i) a[i] = std::sin(1.7 * i + 0.3) * std::pow(10.0, i % 7 - 3), b[i] = std::cos(0.9 * i);
+  for (int offset = 0; offset < 2; ++offset)
+    for (std::size_t n = 0; n + offset <= a.size(); ++n) {
+      const double *x = a.data() + offset, *y = b.data() + offset;
+      double s[4] = {0, 0, 0, 0};
+      const std::size_t body = n / 4 * 4;
+      for (std::size_t i = 0; i < body; ++i) s[i % 4] += x[i] * y[i];
+      for (std::size_t i = body; i < n; ++i) s[0] += x[i] * y[i];
+      EXPECT_EQ(rbc::solver::dot(x, y, n), (s[0] + s[1]) + (s[2] + s[3])) << "n = " << n << ", offset " << offset;
+    }
+}

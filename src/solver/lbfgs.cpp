@@ -5,21 +5,28 @@
 
 #include "mesh/mesh_quality.h"
 #include "solver/preconditioner.h"
+#include "util/lanes.h"
 
 namespace rbc::solver {
 namespace {
 
 // v += c·u, then returns w·v (in four partial sums, as dot): one pass over v where an axpy and the
-// next dot product took two.
+// next dot product took two. The four sums are two pairs of SIMD lanes (util/lanes.h): left to
+// the vectoriser, the same loop came out as shuffles and spills, and the two-loop recursion, which
+// streams the whole history at every iteration, spent 5-6 % of a level-4 run here.
 double axpy_dot(double c, const std::vector<double>& u, std::vector<double>& v, const std::vector<double>& w) {
-  double s[4] = {0, 0, 0, 0};
   const std::size_t n = v.size();
+  const Lanes cc = {c, c};
+  Lanes s01 = {0, 0}, s23 = {0, 0};
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) {
-      v[i + k] += c * u[i + k];
-      s[k] += w[i + k] * v[i + k];
-    }
+  for (; i + 4 <= n; i += 4) {
+    Lanes* vi = lanes(&v[i]);
+    const Lanes *ui = lanes(&u[i]), *wi = lanes(&w[i]);
+    const Lanes v01 = vi[0] + cc * ui[0], v23 = vi[1] + cc * ui[1];
+    vi[0] = v01, vi[1] = v23;
+    s01 += wi[0] * v01, s23 += wi[1] * v23;
+  }
+  double s[4] = {s01[0], s01[1], s23[0], s23[1]};
   for (; i < n; ++i) {
     v[i] += c * u[i];
     s[0] += w[i] * v[i];

@@ -5,6 +5,7 @@
 
 #include "analysis/shape_measures.h"
 #include "util/interrupt.h"
+#include "util/lanes.h"
 
 namespace rbc::solver {
 
@@ -21,11 +22,15 @@ double largest_displacement(const std::vector<double>& d) {
   return std::sqrt(m);
 }
 
+// Four partial sums, as two pairs of SIMD lanes (util/lanes.h).
 double dot(const double* a, const double* b, std::size_t n) {
-  double s[4] = {0, 0, 0, 0};
+  Lanes s01 = {0, 0}, s23 = {0, 0};
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int k = 0; k < 4; ++k) s[k] += a[i + k] * b[i + k];
+  for (; i + 4 <= n; i += 4) {
+    const Lanes *ai = lanes(&a[i]), *bi = lanes(&b[i]);
+    s01 += ai[0] * bi[0], s23 += ai[1] * bi[1];
+  }
+  double s[4] = {s01[0], s01[1], s23[0], s23[1]};
   for (; i < n; ++i) s[0] += a[i] * b[i];
   return (s[0] + s[1]) + (s[2] + s[3]);
 }
