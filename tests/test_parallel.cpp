@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "energy/model.h"
+#include "geometry/scatter_plan.h"
 #include "support_meshes.h"
 #include "util/parallel.h"
 
@@ -46,6 +47,47 @@ TEST(Parallel, EnergyAndGradientAreBitForBitIndependentOfTheThreadCount) {
   }
 #if defined(_OPENMP)
   omp_set_num_threads(original);
+#endif
+}
+
+// A ring of four two-vertex elements in two chunks: chunk 0 (elements 0, 1) touches vertices 0, 1, 2
+// first; chunk 1 (elements 2, 3) must defer element 2's vertex 2 and element 3's vertex 0, and
+// nothing else.
+TEST(ScatterPlan, DefersExactlyTheVerticesAnEarlierChunkTouches) {
+  const int ring[4][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  const geometry::ScatterPlan plan(4, 4, 2, 2, [&](int e, int s) { return ring[e][s]; });
+  ASSERT_EQ(plan.chunks(), 2);
+  EXPECT_EQ(plan.begin(0), 0);
+  EXPECT_EQ(plan.end(0), 2);
+  EXPECT_EQ(plan.begin(1), 2);
+  EXPECT_EQ(plan.end(1), 4);
+  for (int e = 0; e < 4; ++e)
+    for (int s = 0; s < 2; ++s)
+      EXPECT_EQ(plan.deferred(e, s), (e == 2 && s == 0) || (e == 3 && s == 1)) << "element " << e << " slot " << s;
+  const geometry::ScatterPlan one(4, 4, 2, 1, [&](int e, int s) { return ring[e][s]; });
+  for (int e = 0; e < 4; ++e) EXPECT_FALSE(one.deferred(e, 0) || one.deferred(e, 1));
+}
+
+// One geometry whose thread count changes between evaluations (the parallel gradient remakes its
+// chunks) still gives the one-thread gradient bit for bit.
+TEST(Parallel, GradientStaysBitForBitWhenTheThreadCountChanges) {
+#if !defined(_OPENMP)
+  GTEST_SKIP() << "built without OpenMP (RBC_OPENMP=OFF)";
+#else
+  const int original = parallel::max_threads();
+  const test::PerturbedSfs m(5, 0.01);
+  omp_set_num_threads(2);
+  energy::Model model(m.sfs.mesh, m.sfs.x, test::all_terms(energy::TermForm::Nonlinear), true);
+  ASSERT_TRUE(model.geometry().parallel());
+  std::vector<std::vector<double> > g;
+  for (int threads : {1, 2, 4, 3, 2}) {
+    omp_set_num_threads(threads);
+    g.emplace_back(model.dimension());
+    model.evaluate(m.x, g.back());
+  }
+  omp_set_num_threads(original);
+  for (std::size_t k = 1; k < g.size(); ++k)
+    EXPECT_EQ(std::memcmp(g[0].data(), g[k].data(), g[0].size() * sizeof(double)), 0) << "evaluation " << k;
 #endif
 }
 

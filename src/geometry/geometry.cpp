@@ -210,21 +210,28 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
   hinge_kernel(e, inv_l, r3, r4, na, inv_ha, nb, inv_hb, out);
 }
 
+namespace {
+inline void add3(double* g, const double* a) {
+  g[0] += a[0], g[1] += a[1], g[2] += a[2];
+}
+}  // namespace
+
 // One pass over the edges (∂l, ∂θ) and one over the faces (∂a, ∂V), each adding an element's
 // contributions to a vertex together, so that every gradient entry is loaded and stored once per
 // element.
-void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
-  const auto& faces = mesh_.faces();
+template <class Add>
+void Geometry::scatter_edges(const Adjoint& adj, int begin, int end, const Add& add) const {
   const auto& edges = mesh_.edges();
-  for (int j = 0; j < mesh_.num_edges(); ++j) {
+  for (int j = begin; j < end; ++j) {
     const double dl = adj.dl[j], dt = adj.dtheta[j];
     const mesh::Edge& E = edges[j];
     const double* e = &unit_[3 * j];
-    double* g1 = &g[3 * E.v1];
-    double* g2 = &g[3 * E.v2];
+    double a[3];
     if (dt == 0) {  // no term on the angles: they, and the normals, need not be current
-      axpy(-dl, e, g1);
-      axpy(dl, e, g2);
+      for (int i = 0; i < 3; ++i) a[i] = -dl * e[i];
+      add(j, 0, E.v1, a);
+      for (int i = 0; i < 3; ++i) a[i] = dl * e[i];
+      add(j, 1, E.v2, a);
       continue;
     }
     // angle_gradient's body, spelled out: calling it here made the evaluation 4-7 % slower.
@@ -234,19 +241,26 @@ void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
     const double l = len_[j];
     hinge_kernel(e, inv_len_[j], r3, r4, &normal_[3 * E.fa], l * inv_twice_area_[E.fa], &normal_[3 * E.fb],
                  l * inv_twice_area_[E.fb], k);
-    for (int i = 0; i < 3; ++i) {
-      g1[i] += dt * k[i] - dl * e[i];
-      g2[i] += dt * k[3 + i] + dl * e[i];
-    }
-    axpy(dt, k + 6, &g[3 * E.w3]);
-    axpy(dt, k + 9, &g[3 * E.w4]);
+    for (int i = 0; i < 3; ++i) a[i] = dt * k[i] - dl * e[i];
+    add(j, 0, E.v1, a);
+    for (int i = 0; i < 3; ++i) a[i] = dt * k[3 + i] + dl * e[i];
+    add(j, 1, E.v2, a);
+    for (int i = 0; i < 3; ++i) a[i] = dt * k[6 + i];
+    add(j, 2, E.w3, a);
+    for (int i = 0; i < 3; ++i) a[i] = dt * k[9 + i];
+    add(j, 3, E.w4, a);
   }
-  // A face's area adjoint is its own da plus the edge-area adjoints ds of its three edges, added
-  // in ascending edge order (as a scatter over the edges would add them).
+}
+
+// A face's area adjoint is its own da plus the edge-area adjoints ds of its three edges, added in
+// ascending edge order (as a scatter over the edges would add them).
+template <class Add>
+void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const {
+  const auto& faces = mesh_.faces();
   const bool with_ds = !adj.ds.empty();
   const auto& face_edges = mesh_.face_edges();
   const double dv = adj.dV / 6.0;  // ∂V/∂x_p = (1/6) x_q × x_r
-  for (int t = 0; t < mesh_.num_faces(); ++t) {
+  for (int t = begin; t < end; ++t) {
     double d = adj.da[t];
     if (with_ds) {
       const auto& fe = face_edges[t];
@@ -257,13 +271,60 @@ void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
     double k[9];
     area_kernel(&normal_[3 * t], x_.data(), f, k);
     for (int v = 0; v < 3; ++v) {
-      double qr[3];
+      double qr[3], a[3];
       cross(&x_[3 * f[(v + 1) % 3]], &x_[3 * f[(v + 2) % 3]], qr);
-      double* gv = &g[3 * f[v]];
-      for (int i = 0; i < 3; ++i) gv[i] += d * k[3 * v + i] + dv * qr[i];
+      for (int i = 0; i < 3; ++i) a[i] = d * k[3 * v + i] + dv * qr[i];
+      add(t, v, f[v], a);
     }
   }
+}
+
+void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
+  const int threads = parallel_ ? parallel::free_threads() : 1;
+  if (threads > 1) {
+    backprop_parallel(adj, g, threads);
+  } else {
+    const auto direct = [&](int, int, int v, const double* a) { add3(&g[3 * v], a); };
+    scatter_edges(adj, 0, mesh_.num_edges(), direct);
+    scatter_faces(adj, 0, mesh_.num_faces(), direct);
+  }
   for (std::size_t i = 0; i < adj.dx.size(); ++i) g[i] += adj.dx[i];
+}
+
+// Each chunk adds into its own vertices and defers the rest (scatter_plan.h); then the deferred
+// contributions go in, chunk by chunk, before the faces start: the serial order for every vertex.
+void Geometry::backprop_parallel(const Adjoint& adj, std::span<double> g, int threads) const {
+  if (edge_plan_.chunks() != threads) {
+    const auto& edges = mesh_.edges();
+    const auto& faces = mesh_.faces();
+    edge_plan_ = ScatterPlan(mesh_.num_vertices(), mesh_.num_edges(), 4, threads, [&](int j, int s) {
+      const mesh::Edge& E = edges[j];
+      return s == 0 ? E.v1 : s == 1 ? E.v2 : s == 2 ? E.w3 : E.w4;
+    });
+    face_plan_ =
+        ScatterPlan(mesh_.num_vertices(), mesh_.num_faces(), 3, threads, [&](int t, int s) { return faces[t][s]; });
+    deferred_.assign(threads, {});
+  }
+  const auto apply_deferred = [&] {
+    for (auto& chunk : deferred_) {
+      for (const Deferred& d : chunk) add3(&g[3 * d.vertex], d.value);
+      chunk.clear();
+    }
+  };
+  const auto run = [&](const ScatterPlan& plan, const auto& scatter) {
+    parallel::for_each(plan.chunks(), true, [&](int c) {
+      std::vector<Deferred>& later = deferred_[c];
+      scatter(plan.begin(c), plan.end(c), [&](int e, int slot, int v, const double* a) {
+        if (plan.deferred(e, slot))
+          later.push_back({v, {a[0], a[1], a[2]}});
+        else
+          add3(&g[3 * v], a);
+      });
+    });
+    apply_deferred();
+  };
+  run(edge_plan_, [&](int begin, int end, const auto& add) { scatter_edges(adj, begin, end, add); });
+  run(face_plan_, [&](int begin, int end, const auto& add) { scatter_faces(adj, begin, end, add); });
 }
 
 }  // namespace rbc::geometry

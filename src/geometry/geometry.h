@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "geometry/scatter_plan.h"
 #include "mesh/tri_mesh.h"
 
 namespace rbc::geometry {
@@ -61,6 +62,8 @@ class Geometry {
   double delta_a_prime(double D0, double eps) const;
 
   /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
+  /// Runs on several threads when the geometry does (scatter_plan.h), bit for bit the serial sum.
+  /// Not to be called on one Geometry from two threads at once (it keeps its scratch).
   void backprop(const Adjoint& adj, std::span<double> grad) const;
 
   /// Per-element gradients (docs/model.md §6), the kernels of backprop and of the Gauss–Newton blocks:
@@ -83,6 +86,22 @@ class Geometry {
   std::vector<double> normal_, area_, inv_twice_area_;  // per face: unit normal n (3), a, 1/(2a)
   std::vector<double> theta_, inv_edge_area_;           // per edge: θ, 1/a^s
   double volume_ = 0;
+
+  // backprop's element loops, each handing every vertex its contribution through add(element,
+  // slot, vertex, value[3]): straight into the gradient, or deferred by a parallel chunk.
+  template <class Add>
+  void scatter_edges(const Adjoint& adj, int begin, int end, const Add& add) const;
+  template <class Add>
+  void scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const;
+  void backprop_parallel(const Adjoint& adj, std::span<double> g, int threads) const;
+  // The parallel backprop's chunks, made for the thread count of its first call (and again if
+  // that changes), and each chunk's deferred contributions.
+  struct Deferred {
+    int vertex;
+    double value[3];
+  };
+  mutable ScatterPlan edge_plan_, face_plan_;
+  mutable std::vector<std::vector<Deferred>> deferred_;
 };
 
 /// ∂θ/∂(x_v1, x_v2, x_w3, x_w4) of one hinge from its unit edge e (v1 → v2), 1/l, wings

@@ -32,6 +32,15 @@ inline int max_threads() {
 #endif
 }
 
+/// The threads a parallel loop started here would run on: one inside a parallel region.
+inline int free_threads() {
+#if defined(_OPENMP)
+  return omp_in_parallel() ? 1 : omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
 /// Calls body(i) for i in [0, n), in parallel if `on`. The bodies must write disjoint data.
 template <class Body>
 void for_each(int n, [[maybe_unused]] bool on, const Body& body) {
