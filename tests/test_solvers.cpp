@@ -270,8 +270,6 @@ TEST(Solvers, AllFourAgreeOnASphereDeflatedToVPointEight) {
   EXPECT_NEAR(v.asphericity_gyration / a.m.asphericity_gyration, 1, 1e-2);
 }
 
-}  // namespace
-
 // The solvers' dot product sums in four interleaved partial sums (solver.h): element i goes to sum
 // i mod 4, the tail to sum 0, and the sums are added as (s0 + s1) + (s2 + s3). Its SIMD form must
 // give exactly that, at every length and at an address that is not 16-byte aligned.
@@ -288,3 +286,5 @@ TEST(Solvers, DotProductIsTheFourPartialSumsBitForBit) {
       EXPECT_EQ(rbc::solver::dot(x, y, n), (s[0] + s[1]) + (s[2] + s[3])) << "n = " << n << ", offset " << offset;
     }
 }
+
+}  // namespace

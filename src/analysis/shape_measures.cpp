@@ -158,11 +158,8 @@ ShapeMeasures measure_shape(const Geometry& g, double D0, double diad_smoothing)
   m.reduced_volume = reduced_volume(m.area, m.volume);
   m.delta_a = g.delta_a(D0);
   m.delta_a_prime = g.delta_a_prime(D0, diad_smoothing);
-  for (int j = 0; j < mesh.num_edges(); ++j) {
-    m.mean_length += g.length(j);
-    m.mean_curvature += g.angle(j) * g.length(j) / g.edge_area(j);
-  }
-  m.mean_length /= mesh.num_edges();
+  for (int j = 0; j < mesh.num_edges(); ++j) m.mean_curvature += g.angle(j) * g.length(j) / g.edge_area(j);
+  m.mean_length = g.mean_length();
   m.mean_curvature /= mesh.num_edges();
   m.mean_area = m.area / mesh.num_faces();
 

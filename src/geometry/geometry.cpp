@@ -26,6 +26,16 @@ inline void axpy(double s, const double* a, double* out) {
   out[0] += s * a[0], out[1] += s * a[1], out[2] += s * a[2];
 }
 
+// body(first, m) for the batches [first, first + m) of kBatch elements out of n, in parallel if `on`.
+template <class Body>
+void for_each_batch(int n, bool on, const Body& body) {
+  parallel::for_each((n + kBatch - 1) / kBatch, on, [&](int b) { body(b * kBatch, std::min(kBatch, n - b * kBatch)); });
+}
+// Row i of the m × 3 array v times s[i].
+inline void scale_rows(double* v, const double* s, int m) {
+  for (int i = 0; i < m; ++i) v[3 * i] *= s[i], v[3 * i + 1] *= s[i], v[3 * i + 2] *= s[i];
+}
+
 }  // namespace
 
 void Adjoint::reset(const mesh::TriMesh& m, unsigned needs) {
@@ -69,13 +79,11 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
   computed_ |= kCoordinates;                                                  // x_ is always current
   const auto& faces = mesh_.faces();
-  // Both passes go through their elements in batches, one stage at a time (the gathers, then every
-  // square root, then every reciprocal): the square root and the division of one element form a
-  // long dependent chain, and contiguous stages of them run in SIMD lanes.
-  if (needs & kLengths) {
-    const int n = mesh_.num_edges(), batches = (n + kBatch - 1) / kBatch;
-    parallel::for_each(batches, parallel_, [&](int b) {
-      const int first = b * kBatch, m = std::min(kBatch, n - first);
+  // The three passes go through their elements in batches, one stage at a time (the gathers, then
+  // every square root, then every reciprocal): the square root and the division of one element
+  // form a long dependent chain, and contiguous stages of them run in SIMD lanes.
+  if (needs & kLengths)
+    for_each_batch(mesh_.num_edges(), parallel_, [&](int first, int m) {
       double* e = &unit_[3 * first];
       double* l = &len_[first];
       double* inv = &inv_len_[first];
@@ -85,9 +93,8 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       }
       for (int i = 0; i < m; ++i) l[i] = std::sqrt(l[i]);
       for (int i = 0; i < m; ++i) inv[i] = 1.0 / l[i];
-      for (int i = 0; i < m; ++i) e[3 * i] *= inv[i], e[3 * i + 1] *= inv[i], e[3 * i + 2] *= inv[i];
+      scale_rows(e, inv, m);
     });
-  }
   if (needs & (kAreas | kVolume)) {
     const int n = mesh_.num_faces();
     const double vol = parallel::sum_ranges(n, parallel_, [&](int begin, int end) {
@@ -110,16 +117,14 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
         }
         for (int i = 0; i < m; ++i) nn[i] = std::sqrt(nn[i]);
         for (int i = 0; i < m; ++i) a[i] = 0.5 * nn[i], inv[i] = 1.0 / nn[i];
-        for (int i = 0; i < m; ++i) nrm[3 * i] *= inv[i], nrm[3 * i + 1] *= inv[i], nrm[3 * i + 2] *= inv[i];
+        scale_rows(nrm, inv, m);
       }
       return s;
     });
     volume_ = vol / 6.0;
   }
-  if (needs & kAngles) {
-    const int n = mesh_.num_edges(), batches = (n + kBatch - 1) / kBatch;
-    parallel::for_each(batches, parallel_, [&](int b) {
-      const int first = b * kBatch, m = std::min(kBatch, n - first);
+  if (needs & kAngles)
+    for_each_batch(mesh_.num_edges(), parallel_, [&](int first, int m) {
       double sine[kBatch], cosine[kBatch], t[kBatch], wings[kBatch];
       for (int i = 0; i < m; ++i) {
         const int j = first + i, fa = wing_faces_[j][0], fb = wing_faces_[j][1];
@@ -133,7 +138,6 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       for (int i = 0; i < m; ++i) inv_edge_area_[first + i] = 3.0 / wings[i];
       for (int i = 0; i < m; ++i) theta_[first + i] = hinge_angle(sine[i], cosine[i], t[i]);
     });
-  }
 }
 
 double Geometry::total_area() const {

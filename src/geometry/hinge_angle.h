@@ -38,18 +38,18 @@ class AtanTable {
 
 extern const AtanTable kAtan;
 
-/// atan2(s, c) for a unit (s, c).
-inline double hinge_angle(double s, double c) {
-  return c >= 0 ? 2 * kAtan(s / (1 + c)) : std::atan2(s, c);
-}
-
-/// The same from a quotient the caller took, t = s/(1 + max(c, 0)) (used only where c ≥ 0; the
-/// max keeps it finite at c = −1): a batch of hinges then divides in one stage, in SIMD lanes.
+/// t = s/(1 + max(c, 0)), the argument of the table (used only where c ≥ 0; the max keeps it finite
+/// at c = −1). Apart from hinge_angle, so that a batch of hinges divides in one stage, in SIMD lanes.
 inline double hinge_quotient(double s, double c) {
   return s / (1 + std::max(c, 0.0));
 }
+/// atan2(s, c) for a unit (s, c), given t = hinge_quotient(s, c).
 inline double hinge_angle(double s, double c, double t) {
   return c >= 0 ? 2 * kAtan(t) : std::atan2(s, c);
+}
+/// atan2(s, c) for a unit (s, c).
+inline double hinge_angle(double s, double c) {
+  return hinge_angle(s, c, hinge_quotient(s, c));
 }
 
 }  // namespace rbc::geometry

@@ -63,11 +63,10 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   r.delta_a = geom_now.delta_a(p.D0);
   r.delta_a_prime = geom_now.delta_a_prime(p.D0, p.diad_smoothing);
   const int ne = problem_.mesh().num_edges();
-  for (int j = 0; j < ne; ++j) {
-    r.mean_length += geom_now.length(j);
+  for (int j = 0; j < ne; ++j)
     r.mean_curvature += geom_now.angle(j) * geom_now.length(j) * geom_now.inverse_edge_area(j);
-  }
-  r.mean_length /= ne, r.mean_curvature /= ne;
+  r.mean_curvature /= ne;
+  r.mean_length = geom_now.mean_length();
   r.mean_area = r.area / problem_.mesh().num_faces();
   r.asphericity = analysis::asphericity(x);
   return r;
