@@ -126,8 +126,10 @@ inline int flat_hinges(const Geometry& g) {
 inline double smooth_abs(double t, double eps) {
   return eps > 0 ? std::sqrt(t * t + eps * eps) - eps : std::abs(t);
 }
+// The exact sign as (t > 0) − (t < 0), without a branch: a discocyte's hinges change sign often
+// along the edge order, and the branch it replaced mispredicted on a quarter of ΔA′'s pass at level 7.
 inline double smooth_sign(double t, double eps) {
-  return eps > 0 ? t / std::sqrt(t * t + eps * eps) : (t > 0 ? 1.0 : (t < 0 ? -1.0 : 0.0));
+  return eps > 0 ? t / std::sqrt(t * t + eps * eps) : static_cast<double>((t > 0) - (t < 0));
 }
 
 }  // namespace rbc::geometry
