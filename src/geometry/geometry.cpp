@@ -227,6 +227,16 @@ template <class Add>
 void Geometry::scatter_edges(const Adjoint& adj, int begin, int end, const Add& add) const {
   const auto& edges = mesh_.edges();
   for (int j = begin; j < end; ++j) {
+    // The far wing (fb: the edge's twin face, often in another branch of the face order) and the
+    // wing vertices are the loads that miss once the mesh outgrows the cache: asked for 16 edges
+    // ahead, level 7 took 0.93 of the time (seven interleaved rounds), levels 4–6 the same.
+    if (j + 16 < end) {
+      const mesh::Edge& F = edges[j + 16];
+      __builtin_prefetch(&x_[3 * F.w3]);
+      __builtin_prefetch(&x_[3 * F.w4]);
+      __builtin_prefetch(&normal_[3 * F.fb]);
+      __builtin_prefetch(&inv_twice_area_[F.fb]);
+    }
     const double dl = adj.dl[j], dt = adj.dtheta[j];
     const mesh::Edge& E = edges[j];
     const double* e = &unit_[3 * j];
