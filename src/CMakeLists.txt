@@ -10,6 +10,7 @@ add_library(rbc_core STATIC
   util/units.cpp
   util/share_dir.cpp
   util/threads.cpp
+  util/heap_pages.cpp
   geometry/geometry.cpp
   geometry/hinge_angle.cpp
   geometry/totals.cpp

@@ -105,6 +105,7 @@ rbc_cli_refuses(energy_bad_mesh "open.off.*open mesh" "${RBC}|energy|${C}/discoc
 rbc_cli_test(run_multilevel "multilevel: level 3 \\(642 vertices\\) converged in [0-9]+ evaluations.*lbfgs: converged \\(gradient\\)" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|mesh.level=4|--set|solver.multilevel=true|--set|solver.stability=\"off\"|--out|${CMAKE_CURRENT_BINARY_DIR}/multilevel")
 rbc_cli_refuses(run_multilevel_cup "solver.multilevel needs a mesh generated on the icosphere" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|start.shape=\"cup\"|--set|solver.multilevel=true|--out|${CMAKE_CURRENT_BINARY_DIR}/multilevel_cup")
 rbc_cli_test(threads "thread choices recorded" "${CMAKE_CURRENT_SOURCE_DIR}/check_threads.sh|${RBC}|${C}/discocyte.toml")
+rbc_cli_test(heap_pages "heap pages (asked for|not available)" "${CMAKE_CURRENT_SOURCE_DIR}/check_heap_pages.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 
 # Two SDE stage configs cold as shipped (level 4): the sphero-echinocyte, and S III with self-avoidance.

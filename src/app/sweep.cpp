@@ -22,6 +22,7 @@
 #include "io/run_folder.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/heap_pages.h"
 #include "util/interrupt.h"
 
 namespace rbc::app {
@@ -102,6 +103,7 @@ pid_t launch(const std::string& exe, const std::vector<std::string>& args, const
   // Several cases share the cores: an idle OpenMP thread sleeps rather than spins (unless the
   // user said otherwise).
   ::setenv("OMP_WAIT_POLICY", "passive", 0);
+  heap_pages::ask_for_next_program();  // the case starts afresh anyway: no start of its own
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
