@@ -24,15 +24,15 @@ namespace {
 // (Setting it from .preinit_array, tried before, does not work: the C library's start-up, which
 // runs later, resets the environment to the one the process was given; `OMP_DISPLAY_ENV=verbose`
 // showed GOMP_SPINCOUNT = '300000'.) So a run that will use threads and finds the variable unset
-// sets it and starts itself again, at the cost of one more process start (~20 ms).
+// sets it and starts itself again, at the cost of one more process start (~15 ms).
 //
 // That second start also asks the C library for transparent huge pages under its heap
 // (glibc.malloc.hugetlb=1, read at load too), unless GLIBC_TUNABLES already names that tunable:
 // on this virtual machine a first touch costs ~11 µs a 4 kB page, and a solve touches its vectors,
 // preconditioners and certificate blocks fresh. The level-4 discocyte with its certificate: 4838
 // against ~2100 page faults, 0.357 against 0.333-0.351 s for the process; level 6 49 191 against
-// ~4 000, 13.3-13.5 against 13.0 s. A start of its own for this alone would cost as much as it
-// saves at level 4, so a run without threads goes on as it is.
+// ~4 000, 13.3-13.5 against 13.0 s. A run without threads goes on as it is: at level 4 a start
+// for this alone would cost ~15 ms of the ~27 ms it saves, and every small command would pay it.
 void load_time_environment(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || rbc::threads::chosen().threads < 2) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 1);
