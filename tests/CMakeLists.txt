@@ -106,6 +106,8 @@ rbc_cli_test(run_multilevel "multilevel: level 3 \\(642 vertices\\) converged in
 rbc_cli_refuses(run_multilevel_cup "solver.multilevel needs a mesh generated on the icosphere" "${RBC}|run|${C}/discocyte.toml|--no-plot|--set|start.shape=\"cup\"|--set|solver.multilevel=true|--out|${CMAKE_CURRENT_BINARY_DIR}/multilevel_cup")
 rbc_cli_test(threads "thread choices recorded" "${CMAKE_CURRENT_SOURCE_DIR}/check_threads.sh|${RBC}|${C}/discocyte.toml")
 rbc_cli_test(heap_pages "heap pages (asked for|not available)" "${CMAKE_CURRENT_SOURCE_DIR}/check_heap_pages.sh|${RBC}|${C}/discocyte.toml")
+# The certificate's progress: its factorisation, then each LOBPCG iteration (--verbose: every line).
+rbc_cli_test(run_certificate_progress "certificate: factorising the full Gauss–Newton matrix \\(486 rows\\).*certificate: LOBPCG iteration 1, λ₁ [-0-9.e]+ ε/µm², residual [0-9.e+]+ × its bound.*stability: minimum" "${RBC}|run|${C}/discocyte.toml|--no-plot|--verbose|--set|mesh.level=2|--out|${CMAKE_CURRENT_BINARY_DIR}/certificate_progress")
 rbc_cli_test(stability "stability certified twice, refused once" "${CMAKE_CURRENT_SOURCE_DIR}/check_stability.sh|${RBC}|${C}/discocyte.toml")
 
 # Two SDE stage configs cold as shipped (level 4): the sphero-echinocyte, and S III with self-avoidance.

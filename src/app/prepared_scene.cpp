@@ -55,10 +55,12 @@ void adopt_result_mesh(PreparedScene& p, const solver::Result& r) {
   p.model = std::make_unique<energy::Model>(ref.mesh, ref.x, p.scene.model, /*continued=*/true);
 }
 
-void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r) {
+void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r,
+                         const solver::Status& status) {
   if (r.faces.empty() || s.solver.stability != solver::StabilityMode::On || r.stop_reason == "interrupted") return;
   solver::StabilityOptions so;
   so.modes = s.solver.stability_modes;
+  so.progress = status;
   r.stability = solver::certify(model, r, s.solver, so);
 }
 

@@ -32,6 +32,7 @@ void adopt_result_mesh(PreparedScene& p, const solver::Result& r);
 
 /// The stability certificate that solve() leaves to its caller after edge flips (solver.stability
 /// on, r.faces non-empty): computed with `model` on the flipped mesh, without escapes.
-void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r);
+void certify_after_flips(energy::Model& model, const config::Scene& s, solver::Result& r,
+                         const solver::Status& status = {});
 
 }  // namespace rbc::app

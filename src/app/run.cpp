@@ -1,5 +1,4 @@
 // `rbcshape run` and `rbcshape compare`: solve a scene, write its run folder.
-#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <chrono>
@@ -11,6 +10,7 @@
 
 #include "app/multilevel.h"
 #include "app/prepared_scene.h"
+#include "app/progress_line.h"
 #include "app/scene_input.h"
 #include "io/checkpoint_file.h"
 #include "io/run_folder.h"
@@ -32,30 +32,6 @@ solver::Method parse_method(const std::string& name) {
   if (const auto m = solver::method_named(name)) return *m;
   throw InputError("--solver " + name + ": unknown solver");
 }
-
-// One status line on stderr, rewritten in place on a terminal; every row with --verbose.
-class ProgressLine {
- public:
-  ProgressLine(bool quiet, bool verbose) : tty_(!quiet && ::isatty(2)), verbose_(verbose && !quiet) {}
-  void operator()(const solver::HistoryRow& h) {
-    const double t = seconds();
-    if (!verbose_ && (!tty_ || t - last_ < 0.2)) return;
-    last_ = t;
-    std::fprintf(stderr, "%s iter %7ld  evals %7ld  E %.8g ε  |g|∞ %.3e  %.0f evals/s  %.1f s%s", verbose_ ? "" : "\r",
-                 h.iteration, h.evaluations, h.energy, h.gnorm_inf, h.evaluations / std::max(t, 1e-9), t,
-                 verbose_ ? "\n" : "   ");
-    shown_ = true;
-  }
-  ~ProgressLine() {
-    if (shown_ && !verbose_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  bool tty_, verbose_, shown_ = false;
-  double last_ = -1;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // A prepared scene and what solving it gave.
 struct Execution {
@@ -150,10 +126,11 @@ Execution execute(const RunArgs& a, const std::string& method, const std::string
   };
   ProgressLine progress(a.quiet, a.verbose);
   hooks.progress = std::ref(progress);
+  hooks.status = [&progress](const std::string& line) { progress.status(line); };
   ex.prepare_time = seconds_since(start);
   ex.result = solver::solve(*ex.p.model, ex.p.meshes->start, o, hooks);
   adopt_result_mesh(ex.p, ex.result);
-  certify_after_flips(*ex.p.model, ex.p.scene, ex.result);
+  certify_after_flips(*ex.p.model, ex.p.scene, ex.result, hooks.status);
   return ex;
 }
 

@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/prepared_scene.h"
+#include "app/progress_line.h"
 #include "io/run_folder.h"
 #include "mesh/mesh_io.h"
 #include "solver/stability.h"
@@ -41,7 +42,12 @@ int stability(const std::string& run_dir, int modes, bool plot) {
   adopt_result_mesh(p, r);
   solver::StabilityOptions so;
   so.modes = modes;
-  const solver::Stability st = solver::certify(*p.model, r, p.scene.solver, so);
+  solver::Stability st;
+  {
+    ProgressLine progress(/*quiet=*/false, /*verbose=*/false);  // on a terminal only
+    so.progress = [&progress](const std::string& line) { progress.status(line); };
+    st = solver::certify(*p.model, r, p.scene.solver, so);
+  }
 
   std::printf("%s: %s (tolerance %.3g ε/µm²)\n", run_dir.c_str(), st.verdict.c_str(), st.tolerance);
   std::printf("  lowest eigenvalues of the Hessian (ε/µm²), %d rigid modes removed%s%s:\n", st.rigid_modes_removed,

@@ -64,9 +64,11 @@ LobpcgResult lobpcg(const std::function<void(const Eigen::MatrixXd&, Eigen::Matr
   for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
     const Eigen::MatrixXd R = AX - X * r.values.asDiagonal();
     r.residuals = R.colwise().norm().transpose();
-    r.converged = true;
+    double worst = 0;
     for (Eigen::Index i = 0; i < wanted; ++i)
-      r.converged &= r.residuals[i] <= o.tolerance * std::max(std::abs(r.values[i]), o.floor);
+      worst = std::max(worst, r.residuals[i] / (o.tolerance * std::max(std::abs(r.values[i]), o.floor)));
+    r.converged = worst <= 1;
+    if (o.progress) o.progress(r.iterations, r.values[0], worst);
     if (r.converged) break;
     // S = [X W P] with orthonormal columns, so that Rayleigh–Ritz needs no Gram matrix: the new
     // direction W = T R made orthogonal to X, P and C and orthonormalised (dependent directions

@@ -26,6 +26,9 @@ struct LobpcgOptions {
   /// How many of the start's columns are wanted; the others are guards, which speed up the last
   /// wanted pairs when their eigenvalues cluster with the next ones (all of X0 if 0).
   int wanted = 0;
+  /// After each iteration's residuals: the iteration, the lowest Ritz value and the largest
+  /// wanted residual over its bound (converged at ≤ 1). None if empty.
+  std::function<void(int iteration, double lowest, double worst)> progress;
 };
 
 /// A and T map the columns of a block to a block of the same size. C: orthonormal constraint

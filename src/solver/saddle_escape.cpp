@@ -83,9 +83,11 @@ double escape_step(energy::Model& model, const Held& held, const std::vector<dou
 
 }  // namespace
 
-void certify_and_escape(energy::Model& model, Result& r, const Options& o, const Minimise& minimise) {
+void certify_and_escape(energy::Model& model, Result& r, const Options& o, const Minimise& minimise,
+                        const Status& status) {
   StabilityOptions so;
   so.modes = o.stability_modes;
+  so.progress = status;
   r.stability = certify(model, r, o, so);
   // The run's totals go on through the escapes: every evaluation, solver second and history row.
   long evaluations = r.evaluations;

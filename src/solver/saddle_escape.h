@@ -16,6 +16,8 @@ inline constexpr int kMaxEscapes = 5;
 using Minimise = std::function<Result(const std::vector<double>& start)>;
 
 /// Fills r.stability (and r.escapes, replacing r by a lower state when an escape finds one).
-void certify_and_escape(energy::Model& model, Result& r, const Options& o, const Minimise& minimise);
+/// `status` shows the certificates' progress (none if empty).
+void certify_and_escape(energy::Model& model, Result& r, const Options& o, const Minimise& minimise,
+                        const Status& status = {});
 
 }  // namespace rbc::solver

@@ -139,11 +139,12 @@ Result solve(energy::Model& continued, const std::vector<double>& x0, const Opti
   if (o.stability != StabilityMode::On || r.stop_reason == "interrupted" || !r.faces.empty()) return r;
   Hooks again;  // an escape's minimisation starts afresh: no resume, its progress shown
   again.progress = hooks.progress;
-  certify_and_escape(continued, r, o, [&](const std::vector<double>& start) {
+  const Minimise minimise_from = [&](const std::vector<double>& start) {
     Options fresh = o;
     fresh.target_stages = 0;  // a step off an equilibrium is next to the targets
     return solve_once(continued, start, fresh, again);
-  });
+  };
+  certify_and_escape(continued, r, o, minimise_from, hooks.status);
   if (hooks.checkpoint && !r.escapes.empty()) hooks.checkpoint(r.final_state);
   return r;
 }

@@ -121,9 +121,13 @@ struct Result {
 /// Called with each recorded history row (progress display).
 using Progress = std::function<void(const HistoryRow&)>;
 
+/// Called with a line on long work that has no history rows (the stability certificate).
+using Status = std::function<void(const std::string&)>;
+
 /// What a run reports to and continues from, beside its options.
 struct Hooks {
   Progress progress;                   // each recorded history row (none if empty)
+  Status status;                       // the certificate's progress (none if empty)
   CheckpointSink checkpoint;           // the checkpoints (none if empty)
   const Checkpoint* resume = nullptr;  // continue from this state instead of the start
 };

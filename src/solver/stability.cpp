@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <random>
@@ -123,6 +124,9 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   for (std::size_t k = 0; k < held_directions.size(); ++k) C.col(s.rigid_modes_removed + k) = held_directions[k];
   C = orthonormal_columns(C);
 
+  // The full factor is most of a large mesh's certificate (level 7: tens of seconds), so it is named.
+  if (so.progress)
+    so.progress("certificate: factorising the full Gauss–Newton matrix (" + std::to_string(n) + " rows)");
   Preconditioner pre(problem, o.sigma, PreconditionerKind::Full);
   const bool have_pre = pre.rebuild(x);
   auto precondition = [&](const Eigen::MatrixXd& R, Eigen::MatrixXd& W) {
@@ -175,6 +179,13 @@ Stability certify(energy::Model& model, const Result& r, const Options& o, const
   lo.tolerance = so.residual_tolerance;
   lo.floor = 1e-8 * scale;
   lo.wanted = so.modes;
+  if (so.progress)
+    lo.progress = [&](int iteration, double lowest, double worst) {
+      char line[160];
+      std::snprintf(line, sizeof line, "certificate: LOBPCG iteration %d, λ₁ %.6g ε/µm², residual %.3g × its bound",
+                    iteration + 1, lowest, worst);
+      so.progress(line);
+    };
   const LobpcgResult e = lobpcg(A, T, C, X0, lo);
   s.iterations = e.iterations;
   s.converged = e.converged;

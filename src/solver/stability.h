@@ -44,6 +44,7 @@ struct StabilityOptions {
   int guards = 1;                    // extra LOBPCG vectors (speed the k-th when it clusters with the next)
   int max_iterations = 300;          // LOBPCG iterations
   double residual_tolerance = 1e-2;  // ‖Hv − λv‖ ≤ this · max(|λ|, 1e-8 scale): λ to ~1e-4 relative
+  Status progress;                   // a line at the preconditioner and at each LOBPCG iteration (none if empty)
 };
 
 /// The six rigid-body modes at x (3 translations, 3 rotations about the centroid), orthonormal.
