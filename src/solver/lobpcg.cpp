@@ -64,10 +64,13 @@ LobpcgResult lobpcg(const std::function<void(const Eigen::MatrixXd&, Eigen::Matr
   for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
     const Eigen::MatrixXd R = AX - X * r.values.asDiagonal();
     r.residuals = R.colwise().norm().transpose();
-    double worst = 0;
-    for (Eigen::Index i = 0; i < wanted; ++i)
-      worst = std::max(worst, r.residuals[i] / (o.tolerance * std::max(std::abs(r.values[i]), o.floor)));
-    r.converged = worst <= 1;
+    r.converged = true;
+    double worst = 0;  // for the progress line only: a NaN residual must not count as converged
+    for (Eigen::Index i = 0; i < wanted; ++i) {
+      const double bound = o.tolerance * std::max(std::abs(r.values[i]), o.floor);
+      r.converged &= r.residuals[i] <= bound;
+      worst = std::max(worst, r.residuals[i] / bound);
+    }
     if (o.progress) o.progress(r.iterations, r.values[0], worst);
     if (r.converged) break;
     // S = [X W P] with orthonormal columns, so that Rayleigh–Ritz needs no Gram matrix: the new
