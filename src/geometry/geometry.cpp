@@ -22,8 +22,8 @@ inline void cross(const double* a, const double* b, double* out) {
 inline double dot(const double* a, const double* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
-inline void axpy(double s, const double* a, double* out) {
-  out[0] += s * a[0], out[1] += s * a[1], out[2] += s * a[2];
+inline void add3(double* g, const double* a) {
+  g[0] += a[0], g[1] += a[1], g[2] += a[2];
 }
 
 // body(first, m) for the batches [first, first + m) of kBatch elements out of n, in parallel if `on`.
@@ -213,12 +213,6 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
                     const double* nb, double inv_hb, double out[12]) {
   hinge_kernel(e, inv_l, r3, r4, na, inv_ha, nb, inv_hb, out);
 }
-
-namespace {
-inline void add3(double* g, const double* a) {
-  g[0] += a[0], g[1] += a[1], g[2] += a[2];
-}
-}  // namespace
 
 // One pass over the edges (∂l, ∂θ) and one over the faces (∂a, ∂V), each adding an element's
 // contributions to a vertex together, so that every gradient entry is loaded and stored once per
