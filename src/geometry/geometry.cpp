@@ -58,9 +58,9 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       len_(mesh.num_edges()),
       inv_len_(mesh.num_edges()),
       unit_(3 * mesh.num_edges()),
-      normal_(3 * mesh.num_faces()),
       area_(mesh.num_faces()),
       inv_twice_area_(mesh.num_faces()),
+      normal_area_(mesh.num_faces()),
       theta_(mesh.num_edges()),
       inv_edge_area_(mesh.num_edges()) {
   for (int j = 0; j < mesh.num_edges(); ++j) {
@@ -101,7 +101,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       double s = 0, nn[kBatch];
       for (int first = begin; first < end; first += kBatch) {
         const int m = std::min(kBatch, end - first);
-        double* nrm = &normal_[3 * first];
+        NormalArea* fr = &normal_area_[first];
         double* a = &area_[first];
         double* inv = &inv_twice_area_[first];
         for (int i = 0; i < m; ++i) {
@@ -110,14 +110,17 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
           double u[3], w[3], qr[3];
           sub(q, p, u);
           sub(r, p, w);
-          cross(u, w, &nrm[3 * i]);
-          nn[i] = dot(&nrm[3 * i], &nrm[3 * i]);
+          cross(u, w, fr[i].n);
+          nn[i] = dot(fr[i].n, fr[i].n);
           cross(q, r, qr);
           s += dot(p, qr);
         }
         for (int i = 0; i < m; ++i) nn[i] = std::sqrt(nn[i]);
         for (int i = 0; i < m; ++i) a[i] = 0.5 * nn[i], inv[i] = 1.0 / nn[i];
-        scale_rows(nrm, inv, m);
+        for (int i = 0; i < m; ++i) {
+          for (double& c : fr[i].n) c *= inv[i];
+          fr[i].a = a[i];
+        }
       }
       return s;
     });
@@ -128,11 +131,11 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       double sine[kBatch], cosine[kBatch], t[kBatch], wings[kBatch];
       for (int i = 0; i < m; ++i) {
         const int j = first + i, fa = wing_faces_[j][0], fb = wing_faces_[j][1];
-        const double *na = &normal_[3 * fa], *nb = &normal_[3 * fb];
+        const double *na = normal_area_[fa].n, *nb = normal_area_[fb].n;
         double c[3];
         cross(na, nb, c);
         sine[i] = dot(c, &unit_[3 * j]), cosine[i] = dot(na, nb);
-        wings[i] = area_[fa] + area_[fb];
+        wings[i] = normal_area_[fa].a + normal_area_[fb].a;
       }
       for (int i = 0; i < m; ++i) t[i] = hinge_quotient(sine[i], cosine[i]);
       for (int i = 0; i < m; ++i) inv_edge_area_[first + i] = 3.0 / wings[i];
@@ -196,7 +199,7 @@ inline void hinge_kernel(const double* e, double inv_l, const double* r3, const 
 }  // namespace
 
 void Geometry::area_gradient(int t, double out[9]) const {
-  area_kernel(&normal_[3 * t], x_.data(), mesh_.faces()[t], out);
+  area_kernel(normal_area_[t].n, x_.data(), mesh_.faces()[t], out);
 }
 
 void Geometry::angle_gradient(int j, double out[12]) const {
@@ -205,8 +208,8 @@ void Geometry::angle_gradient(int j, double out[12]) const {
   sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
   sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
   const double l = len_[j];
-  hinge_kernel(&unit_[3 * j], inv_len_[j], r3, r4, &normal_[3 * E.fa], l * inv_twice_area_[E.fa], &normal_[3 * E.fb],
-               l * inv_twice_area_[E.fb], out);
+  hinge_kernel(&unit_[3 * j], inv_len_[j], r3, r4, normal_area_[E.fa].n, l * inv_twice_area_[E.fa],
+               normal_area_[E.fb].n, l * inv_twice_area_[E.fb], out);
 }
 
 void hinge_gradient(const double* e, double inv_l, const double* r3, const double* r4, const double* na, double inv_ha,
@@ -228,7 +231,7 @@ void Geometry::scatter_edges(const Adjoint& adj, int begin, int end, const Add& 
       const mesh::Edge& F = edges[j + 16];
       __builtin_prefetch(&x_[3 * F.w3]);
       __builtin_prefetch(&x_[3 * F.w4]);
-      __builtin_prefetch(&normal_[3 * F.fb]);
+      __builtin_prefetch(normal_area_[F.fb].n);
       __builtin_prefetch(&inv_twice_area_[F.fb]);
     }
     const double dl = adj.dl[j], dt = adj.dtheta[j];
@@ -247,7 +250,7 @@ void Geometry::scatter_edges(const Adjoint& adj, int begin, int end, const Add& 
     sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
     sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
     const double l = len_[j];
-    hinge_kernel(e, inv_len_[j], r3, r4, &normal_[3 * E.fa], l * inv_twice_area_[E.fa], &normal_[3 * E.fb],
+    hinge_kernel(e, inv_len_[j], r3, r4, normal_area_[E.fa].n, l * inv_twice_area_[E.fa], normal_area_[E.fb].n,
                  l * inv_twice_area_[E.fb], k);
     for (int i = 0; i < 3; ++i) a[i] = dt * k[i] - dl * e[i];
     add(j, 0, E.v1, a);
@@ -277,7 +280,7 @@ void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& 
     if (d == 0 && dv == 0) continue;
     const mesh::Face& f = faces[t];
     double k[9];
-    area_kernel(&normal_[3 * t], x_.data(), f, k);
+    area_kernel(normal_area_[t].n, x_.data(), f, k);
     for (int v = 0; v < 3; ++v) {
       double qr[3], a[3];
       cross(&x_[3 * f[(v + 1) % 3]], &x_[3 * f[(v + 2) % 3]], qr);

@@ -82,9 +82,15 @@ class Geometry {
   unsigned computed_ = 0;
   // The reciprocals 1/l and 1/(2a) are kept from the update, which divides once per element
   // anyway: backprop then multiplies (a division costs the core as much as a dozen products).
-  std::vector<double> len_, inv_len_, unit_;            // per edge: l, 1/l, ê (3)
-  std::vector<double> normal_, area_, inv_twice_area_;  // per face: unit normal n (3), a, 1/(2a)
-  std::vector<double> theta_, inv_edge_area_;           // per edge: θ, 1/a^s
+  std::vector<double> len_, inv_len_, unit_;   // per edge: l, 1/l, ê (3)
+  std::vector<double> area_, inv_twice_area_;  // per face: a, 1/(2a)
+  // Per face its unit normal and, again, its area, in one 32-byte record: the angle pass reads
+  // both for each wing of a hinge, and so finds them in one cache line (level 7 0.95 of the time).
+  struct alignas(32) NormalArea {
+    double n[3], a;
+  };
+  std::vector<NormalArea> normal_area_;
+  std::vector<double> theta_, inv_edge_area_;  // per edge: θ, 1/a^s
   double volume_ = 0;
 
   // backprop's element loops, each handing every vertex its contribution through add(element,
