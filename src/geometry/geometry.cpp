@@ -101,7 +101,7 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
       double s = 0, nn[kBatch];
       for (int first = begin; first < end; first += kBatch) {
         const int m = std::min(kBatch, end - first);
-        NormalArea* fr = &normal_area_[first];
+        NormalArea* rec = &normal_area_[first];
         double* a = &area_[first];
         double* inv = &inv_twice_area_[first];
         for (int i = 0; i < m; ++i) {
@@ -110,16 +110,16 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
           double u[3], w[3], qr[3];
           sub(q, p, u);
           sub(r, p, w);
-          cross(u, w, fr[i].n);
-          nn[i] = dot(fr[i].n, fr[i].n);
+          cross(u, w, rec[i].n);
+          nn[i] = dot(rec[i].n, rec[i].n);
           cross(q, r, qr);
           s += dot(p, qr);
         }
         for (int i = 0; i < m; ++i) nn[i] = std::sqrt(nn[i]);
         for (int i = 0; i < m; ++i) a[i] = 0.5 * nn[i], inv[i] = 1.0 / nn[i];
         for (int i = 0; i < m; ++i) {
-          for (double& c : fr[i].n) c *= inv[i];
-          fr[i].a = a[i];
+          for (double& c : rec[i].n) c *= inv[i];
+          rec[i].a = a[i];
         }
       }
       return s;

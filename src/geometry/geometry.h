@@ -85,7 +85,7 @@ class Geometry {
   std::vector<double> len_, inv_len_, unit_;   // per edge: l, 1/l, ê (3)
   std::vector<double> area_, inv_twice_area_;  // per face: a, 1/(2a)
   // Per face its unit normal and, again, its area, in one 32-byte record: the angle pass reads
-  // both for each wing of a hinge, and so finds them in one cache line (level 7 0.95 of the time).
+  // both for each wing of a hinge, and so finds them in one cache line (level 7 0.95–0.99 of the time).
   struct alignas(32) NormalArea {
     double n[3], a;
   };
