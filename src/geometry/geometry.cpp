@@ -62,10 +62,16 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       inv_twice_area_(mesh.num_faces()),
       normal_area_(mesh.num_faces()),
       theta_(mesh.num_edges()),
-      inv_edge_area_(mesh.num_edges()) {
+      inv_edge_area_(mesh.num_edges()),
+      opposite_edges_(mesh.num_faces()) {
   for (int j = 0; j < mesh.num_edges(); ++j) {
     const mesh::Edge& E = mesh.edges()[j];
     ends_[j] = {E.v1, E.v2}, wing_faces_[j] = {E.fa, E.fb};
+    // The wing vertex w3 is fa's corner opposite the edge, w4 fb's.
+    for (const auto& [t, w] : {std::pair{E.fa, E.w3}, std::pair{E.fb, E.w4}}) {
+      const mesh::Face& f = mesh.faces()[t];
+      opposite_edges_[t][std::find(f.begin(), f.end(), w) - f.begin()] = j;
+    }
   }
 }
 
@@ -217,74 +223,58 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
   hinge_kernel(e, inv_l, r3, r4, na, inv_ha, nb, inv_hb, out);
 }
 
-// One pass over the edges (∂l, ∂θ) and one over the faces (∂a, ∂V), each adding an element's
-// contributions to a vertex together, so that every gradient entry is loaded and stored once per
-// element.
-template <class Add>
-void Geometry::scatter_edges(const Adjoint& adj, int begin, int end, const Add& add) const {
-  const auto& edges = mesh_.edges();
-  for (int j = begin; j < end; ++j) {
-    // The far wing (fb: the edge's twin face, often in another branch of the face order) and the
-    // wing vertices are the loads that miss once the mesh outgrows the cache: asked for 16 edges
-    // ahead, level 7 took 0.93 of the time (seven interleaved rounds), levels 4–6 the same.
-    if (j + 16 < end) {
-      const mesh::Edge& F = edges[j + 16];
-      __builtin_prefetch(&x_[3 * F.w3]);
-      __builtin_prefetch(&x_[3 * F.w4]);
-      __builtin_prefetch(normal_area_[F.fb].n);
-      __builtin_prefetch(&inv_twice_area_[F.fb]);
-    }
-    const double dl = adj.dl[j], dt = adj.dtheta[j];
-    const mesh::Edge& E = edges[j];
-    const double* e = &unit_[3 * j];
-    double a[3];
-    if (dt == 0) {  // no term on the angles: they, and the normals, need not be current
-      for (int i = 0; i < 3; ++i) a[i] = -dl * e[i];
-      add(j, 0, E.v1, a);
-      for (int i = 0; i < 3; ++i) a[i] = dl * e[i];
-      add(j, 1, E.v2, a);
-      continue;
-    }
-    // angle_gradient's body, spelled out: calling it here made the evaluation 4-7 % slower.
-    double r3[3], r4[3], k[12];
-    sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
-    sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
-    const double l = len_[j];
-    hinge_kernel(e, inv_len_[j], r3, r4, normal_area_[E.fa].n, l * inv_twice_area_[E.fa], normal_area_[E.fb].n,
-                 l * inv_twice_area_[E.fb], k);
-    for (int i = 0; i < 3; ++i) a[i] = dt * k[i] - dl * e[i];
-    add(j, 0, E.v1, a);
-    for (int i = 0; i < 3; ++i) a[i] = dt * k[3 + i] + dl * e[i];
-    add(j, 1, E.v2, a);
-    for (int i = 0; i < 3; ++i) a[i] = dt * k[6 + i];
-    add(j, 2, E.w3, a);
-    for (int i = 0; i < 3; ++i) a[i] = dt * k[9 + i];
-    add(j, 3, E.w4, a);
-  }
-}
-
-// A face's area adjoint is its own da plus the edge-area adjoints ds of its three edges, added in
-// ascending edge order (as a scatter over the edges would add them).
+// One pass over the faces, which adds all of a face's contributions to each of its corners at
+// once, so that every gradient entry is loaded and stored once per face. Each edge reaches the
+// vertices through its two faces, a half through each:
+//  * its length gradient ±ê at its ends, as ½ ∂U/∂l times the face's side along it over l;
+//  * its angle gradient, which is a multiple of each wing's own unit normal at that wing's three
+//    corners: the wing vertex −c n, the edge's ends c (1 − s) n and c s n, with c = ∂U/∂θ / h
+//    (h = 2a/l the wing height) and s the wing vertex's projection along the edge in units of l.
+// So a face gathers the adjoints of its own three edges and never reads a neighbour's normal:
+// at 160 000 vertices and more that was a cache miss per hinge.
 template <class Add>
 void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const {
   const auto& faces = mesh_.faces();
   const bool with_ds = !adj.ds.empty();
-  const auto& face_edges = mesh_.face_edges();
+  const bool with_lengths = computed_ & kLengths;
+  const bool with_angles = computed_ & kAngles;
   const double dv = adj.dV / 6.0;  // ∂V/∂x_p = (1/6) x_q × x_r
   for (int t = begin; t < end; ++t) {
+    const auto& fe = opposite_edges_[t];
     double d = adj.da[t];
-    if (with_ds) {
-      const auto& fe = face_edges[t];
-      d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
-    }
-    if (d == 0 && dv == 0) continue;
+    if (with_ds) d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
+    if (d == 0 && dv == 0 && !with_lengths) continue;
     const mesh::Face& f = faces[t];
-    double k[9];
-    area_kernel(normal_area_[t].n, x_.data(), f, k);
+    const double* x[3] = {&x_[3 * f[0]], &x_[3 * f[1]], &x_[3 * f[2]]};
+    double side[3][3];  // side[k]: the edge opposite corner k, from corner k + 1 to k + 2
+    for (int k = 0; k < 3; ++k) sub(x[(k + 2) % 3], x[(k + 1) % 3], side[k]);
+    double normal_part[3] = {0, 0, 0};  // per corner, the multiple of n the hinges add
+    double along[3][3] = {};             // per corner, the lengths' gradient
+    if (with_lengths)
+      for (int k = 0; k < 3; ++k) {
+        const int j = fe[k];
+        const double q = 0.5 * adj.dl[j] * inv_len_[j];
+        for (int i = 0; i < 3; ++i) along[(k + 1) % 3][i] -= q * side[k][i], along[(k + 2) % 3][i] += q * side[k][i];
+      }
+    if (with_angles) {
+      const double inv2a = inv_twice_area_[t];
+      for (int k = 0; k < 3; ++k) {
+        const int j = fe[k];
+        const double dt = adj.dtheta[j];
+        const double c = dt * len_[j] * inv2a;
+        // c s, s = (x_k − x_{k+1})·(x_{k+2} − x_{k+1}) / l²; the side from k + 1 to k is −side[k + 2].
+        const double cs = -dt * inv2a * dot(side[(k + 2) % 3], side[k]) * inv_len_[j];
+        normal_part[k] -= c;
+        normal_part[(k + 1) % 3] += c - cs;
+        normal_part[(k + 2) % 3] += cs;
+      }
+    }
+    const double* n = normal_area_[t].n;
     for (int v = 0; v < 3; ++v) {
-      double qr[3], a[3];
-      cross(&x_[3 * f[(v + 1) % 3]], &x_[3 * f[(v + 2) % 3]], qr);
-      for (int i = 0; i < 3; ++i) a[i] = d * k[3 * v + i] + dv * qr[i];
+      double area[3], qr[3], a[3];
+      cross(n, side[v], area);  // 2 ∂a/∂x_v
+      cross(x[(v + 1) % 3], x[(v + 2) % 3], qr);
+      for (int i = 0; i < 3; ++i) a[i] = 0.5 * d * area[i] + dv * qr[i] + normal_part[v] * n[i] + along[v][i];
       add(t, v, f[v], a);
     }
   }
@@ -292,50 +282,35 @@ void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& 
 
 void Geometry::backprop(const Adjoint& adj, std::span<double> g) const {
   const int threads = parallel_ ? parallel::free_threads() : 1;
-  if (threads > 1) {
+  if (threads > 1)
     backprop_parallel(adj, g, threads);
-  } else {
-    const auto direct = [&](int, int, int v, const double* a) { add3(&g[3 * v], a); };
-    scatter_edges(adj, 0, mesh_.num_edges(), direct);
-    scatter_faces(adj, 0, mesh_.num_faces(), direct);
-  }
+  else
+    scatter_faces(adj, 0, mesh_.num_faces(), [&](int, int, int v, const double* a) { add3(&g[3 * v], a); });
   for (std::size_t i = 0; i < adj.dx.size(); ++i) g[i] += adj.dx[i];
 }
 
 // Each chunk adds into its own vertices and defers the rest (scatter_plan.h); then the deferred
-// contributions go in, chunk by chunk, before the faces start: the serial order for every vertex.
+// contributions go in, chunk by chunk: the serial order for every vertex.
 void Geometry::backprop_parallel(const Adjoint& adj, std::span<double> g, int threads) const {
-  if (edge_plan_.chunks() != threads) {
-    const auto& edges = mesh_.edges();
+  if (face_plan_.chunks() != threads) {
     const auto& faces = mesh_.faces();
-    edge_plan_ = ScatterPlan(mesh_.num_vertices(), mesh_.num_edges(), 4, threads, [&](int j, int s) {
-      const mesh::Edge& E = edges[j];
-      return s == 0 ? E.v1 : s == 1 ? E.v2 : s == 2 ? E.w3 : E.w4;
-    });
     face_plan_ =
         ScatterPlan(mesh_.num_vertices(), mesh_.num_faces(), 3, threads, [&](int t, int s) { return faces[t][s]; });
     deferred_.assign(threads, {});
   }
-  const auto apply_deferred = [&] {
-    for (auto& chunk : deferred_) {
-      for (const Deferred& d : chunk) add3(&g[3 * d.vertex], d.value);
-      chunk.clear();
-    }
-  };
-  const auto run = [&](const ScatterPlan& plan, const auto& scatter) {
-    parallel::for_each(plan.chunks(), true, [&](int c) {
-      std::vector<Deferred>& later = deferred_[c];
-      scatter(plan.begin(c), plan.end(c), [&](int e, int slot, int v, const double* a) {
-        if (plan.deferred(e, slot))
-          later.push_back({v, {a[0], a[1], a[2]}});
-        else
-          add3(&g[3 * v], a);
-      });
+  parallel::for_each(threads, true, [&](int c) {
+    std::vector<Deferred>& later = deferred_[c];
+    scatter_faces(adj, face_plan_.begin(c), face_plan_.end(c), [&](int t, int slot, int v, const double* a) {
+      if (face_plan_.deferred(t, slot))
+        later.push_back({v, {a[0], a[1], a[2]}});
+      else
+        add3(&g[3 * v], a);
     });
-    apply_deferred();
-  };
-  run(edge_plan_, [&](int begin, int end, const auto& add) { scatter_edges(adj, begin, end, add); });
-  run(face_plan_, [&](int begin, int end, const auto& add) { scatter_faces(adj, begin, end, add); });
+  });
+  for (auto& chunk : deferred_) {
+    for (const Deferred& d : chunk) add3(&g[3 * d.vertex], d.value);
+    chunk.clear();
+  }
 }
 
 }  // namespace rbc::geometry

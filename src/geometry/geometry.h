@@ -91,12 +91,13 @@ class Geometry {
   };
   std::vector<NormalArea> normal_area_;
   std::vector<double> theta_, inv_edge_area_;  // per edge: θ, 1/a^s
+  // Per face its three edges, the one opposite corner k at k: backprop's face pass adds the
+  // hinges' angle gradients through the faces' corners.
+  std::vector<std::array<int, 3>> opposite_edges_;
   double volume_ = 0;
 
-  // backprop's element loops, each handing every vertex its contribution through add(element,
-  // slot, vertex, value[3]): straight into the gradient, or deferred by a parallel chunk.
-  template <class Add>
-  void scatter_edges(const Adjoint& adj, int begin, int end, const Add& add) const;
+  // backprop's one element loop, handing every vertex its contribution through add(face, slot,
+  // vertex, value[3]): straight into the gradient, or deferred by a parallel chunk.
   template <class Add>
   void scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const;
   void backprop_parallel(const Adjoint& adj, std::span<double> g, int threads) const;
@@ -106,7 +107,7 @@ class Geometry {
     int vertex;
     double value[3];
   };
-  mutable ScatterPlan edge_plan_, face_plan_;
+  mutable ScatterPlan face_plan_;
   mutable std::vector<std::vector<Deferred>> deferred_;
 };
 
