@@ -17,6 +17,25 @@ option(RBC_FUZZ "Build the libFuzzer harnesses (clang; tools/fuzz sets this up)"
 option(RBC_MPI "rbcshape sweep --mpi (when MPI is found)" ON)
 option(RBC_PYTHON "The Python module (import rbcshape; when pybind11 is found)" ON)
 
+# The geometry's loops in AVX2 lanes (src/geometry/README.md): "auto" takes AVX2 when the machine
+# that configures has it, as a build for the machine it is made on; "off" runs on any x86-64.
+# A binary that finds itself on a processor without what it was built for says so (util/simd.h).
+set(RBC_SIMD auto CACHE STRING "SIMD for the geometry: auto, avx2 or off")
+set_property(CACHE RBC_SIMD PROPERTY STRINGS auto avx2 off)
+if(RBC_SIMD STREQUAL "auto")
+  try_run(avx2_runs avx2_compiles ${CMAKE_BINARY_DIR}/avx2_probe ${CMAKE_SOURCE_DIR}/cmake/avx2_probe.cpp)
+  if(avx2_compiles AND avx2_runs EQUAL 0)
+    set(RBC_SIMD_LEVEL avx2)
+  else()
+    set(RBC_SIMD_LEVEL off)
+  endif()
+elseif(RBC_SIMD STREQUAL "avx2" OR RBC_SIMD STREQUAL "off")
+  set(RBC_SIMD_LEVEL ${RBC_SIMD})
+else()
+  message(FATAL_ERROR "RBC_SIMD=${RBC_SIMD}: expected auto, avx2 or off")
+endif()
+message(STATUS "rbcshape SIMD: ${RBC_SIMD_LEVEL} (RBC_SIMD=${RBC_SIMD})")
+
 # The static parts also go into the shared library and the Python module.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
@@ -35,7 +54,7 @@ target_compile_options(rbc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 # regenerated at every build (at configure time too, so that it exists before the first build).
 configure_file(src/util/version.h.in ${CMAKE_BINARY_DIR}/generated/util/version.h @ONLY)
 set(RBC_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/util/version.cpp)
-set(RBC_DESCRIBE_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${RBC_VERSION_SOURCE} -P
+set(RBC_DESCRIBE_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DSIMD=${RBC_SIMD_LEVEL} -DOUT=${RBC_VERSION_SOURCE} -P
                       ${CMAKE_SOURCE_DIR}/cmake/git_describe.cmake)
 execute_process(COMMAND ${CMAKE_COMMAND} ${RBC_DESCRIBE_ARGS})
 add_custom_target(rbc_git_describe COMMAND ${CMAKE_COMMAND} ${RBC_DESCRIBE_ARGS} BYPRODUCTS ${RBC_VERSION_SOURCE})

@@ -11,6 +11,7 @@ add_library(rbc_core STATIC
   util/share_dir.cpp
   util/threads.cpp
   util/heap_pages.cpp
+  util/simd.cpp
   geometry/geometry.cpp
   geometry/hinge_angle.cpp
   geometry/totals.cpp
@@ -33,8 +34,16 @@ add_library(rbc_core STATIC
 )
 add_dependencies(rbc_core rbc_git_describe)
 # The geometry's square roots never see a negative argument and nothing reads errno after them:
-# without errno they need no branch, and the update's stages of them run in SIMD lanes.
-set_source_files_properties(geometry/geometry.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# without errno they need no branch, and the update's stages of them run in SIMD lanes. With
+# RBC_SIMD resolved to avx2 those lanes are four wide (energy + gradient 0.90-0.92 of the time;
+# the same results bit for bit, since nothing is contracted or reassociated).
+set(geometry_options -fno-math-errno)
+if(RBC_SIMD_LEVEL STREQUAL "avx2")
+  list(APPEND geometry_options -mavx2)
+endif()
+set_source_files_properties(geometry/geometry.cpp PROPERTIES COMPILE_OPTIONS "${geometry_options}")
+set_source_files_properties(util/simd.cpp PROPERTIES COMPILE_DEFINITIONS
+                            RBC_SIMD_AVX2=$<STREQUAL:${RBC_SIMD_LEVEL},avx2>)
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
 if(RBC_OPENMP)

@@ -25,6 +25,7 @@ add_executable(rbc_tests
   test_fluid.cpp
   test_contact.cpp
   test_stability.cpp
+  test_simd.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND SUITESPARSECONFIG_LIBRARY)  # the allocator's test
@@ -36,7 +37,7 @@ option(RBC_TRAP_FP "Tests trap floating-point exceptions (invalid, divide-by-zer
 if(RBC_TRAP_FP)
   target_compile_definitions(rbc_tests PRIVATE RBC_TRAP_FP)
 endif()
-target_compile_definitions(rbc_tests PRIVATE RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(rbc_tests PRIVATE RBC_EXPECTED_SIMD="${RBC_SIMD_LEVEL}" RBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RBC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(rbc_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
 
 # Command-line contract: exit codes and messages of the real executable.
@@ -89,6 +90,7 @@ rbc_cli_test(run_vesicle "lbfgs: converged \\(gradient\\).*fluid membrane: [0-9]
 # The stomatocyte vesicle from its cup start, with self-avoidance: converges on the regularised mesh.
 rbc_cli_test(run_stomatocyte "lbfgs: converged \\(gradient\\).*fluid membrane: [0-9]+ lbfgs cycles" "${RBC}|run|${C}/vesicle/stomatocyte_v055.toml|--no-plot|--out|${CMAKE_CURRENT_BINARY_DIR}/stomatocyte")
 rbc_cli_test(config_defaults "kad_prime = 180" "${RBC}|config|--defaults")
+rbc_cli_test(version_names_simd "^0\\.[0-9.]+ \\([^;]+; simd ${RBC_SIMD_LEVEL}\\)" "${RBC}|--version")
 rbc_cli_refuses(unknown_key "bad_unknown_key.toml:4: key 'moduli.kss': unknown key" "${RBC}|energy|${D}/bad_unknown_key.toml")
 rbc_cli_refuses(wrong_type "bad_wrong_type.toml:3: key 'moduli.kb': expected a number or a number with one of the units ε, eps, J, pJ" "${RBC}|energy|${D}/bad_wrong_type.toml")
 rbc_cli_refuses(alpha_L "bad_alpha_L.toml:3: key 'limits.alpha_L'.*must lie in \\(0, 1\\)" "${RBC}|energy|${D}/bad_alpha_L.toml")

@@ -7,10 +7,12 @@
 
 #include <malloc.h>
 #include <unistd.h>
+#include <string>
 
 #include "app/commands.h"
 #include "util/error.h"
 #include "util/heap_pages.h"
+#include "util/simd.h"
 #include "util/threads.h"
 #include "util/version.h"
 
@@ -63,6 +65,10 @@ void add_scene_options(CLI::App* cmd, rbc::app::SceneArgs& a, bool json = true) 
 
 int main(int argc, char** argv) {
   using namespace rbc::app;
+  if (const std::string m = rbc::simd_mismatch(); !m.empty()) {
+    std::fprintf(stderr, "rbcshape: %s\n", m.c_str());
+    return 2;
+  }
   keep_freed_memory();
   rbc::threads::choose();  // before any mesh's loops are set up
   load_time_environment(argv);

@@ -232,6 +232,9 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
 //    (h = 2a/l the wing height) and s the wing vertex's projection along the edge in units of l.
 // So a face gathers the adjoints of its own three edges and never reads a neighbour's normal:
 // at 160 000 vertices and more that was a cache miss per hinge.
+//
+// The faces go in batches, in three stages: the gathers (corners, normal, the edges' adjoints),
+// the arithmetic, which then runs in SIMD lanes, and the adds into the vertices.
 template <class Add>
 void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const {
   const auto& faces = mesh_.faces();
@@ -239,43 +242,65 @@ void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& 
   const bool with_lengths = computed_ & kLengths;
   const bool with_angles = computed_ & kAngles;
   const double dv = adj.dV / 6.0;  // ∂V/∂x_p = (1/6) x_q × x_r
-  for (int t = begin; t < end; ++t) {
-    const auto& fe = opposite_edges_[t];
-    double d = adj.da[t];
-    if (with_ds) d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
-    if (d == 0 && dv == 0 && !with_lengths) continue;
-    const mesh::Face& f = faces[t];
-    const double* x[3] = {&x_[3 * f[0]], &x_[3 * f[1]], &x_[3 * f[2]]};
-    double side[3][3];  // side[k]: the edge opposite corner k, from corner k + 1 to k + 2
-    for (int k = 0; k < 3; ++k) sub(x[(k + 2) % 3], x[(k + 1) % 3], side[k]);
-    double normal_part[3] = {0, 0, 0};  // per corner, the multiple of n the hinges add
-    double along[3][3] = {};             // per corner, the lengths' gradient
-    if (with_lengths)
-      for (int k = 0; k < 3; ++k) {
-        const int j = fe[k];
-        const double q = 0.5 * adj.dl[j] * inv_len_[j];
-        for (int i = 0; i < 3; ++i) along[(k + 1) % 3][i] -= q * side[k][i], along[(k + 2) % 3][i] += q * side[k][i];
-      }
-    if (with_angles) {
+  constexpr int kFaces = 64;       // a batch's arrays, 17 kB, stay in the first-level cache
+  // Per face of the batch: its corners x (corner k, component i at 3k + i), unit normal n, ½ ∂U/∂a;
+  // per edge k (opposite corner k): ½ ∂U/∂l / l, c = ∂U/∂θ l/(2a), −∂U/∂θ/(2a), 1/l; the result.
+  double x[9][kFaces], n[3][kFaces], half_da[kFaces], q[3][kFaces], c[3][kFaces], w[3][kFaces], il[3][kFaces];
+  double out[9][kFaces];
+  for (int first = begin; first < end; first += kFaces) {
+    const int m = std::min(kFaces, end - first);
+    for (int b = 0; b < m; ++b) {
+      const int t = first + b;
+      const mesh::Face& f = faces[t];
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) x[3 * k + i][b] = x_[3 * f[k] + i];
+      for (int i = 0; i < 3; ++i) n[i][b] = normal_area_[t].n[i];
+      const auto& fe = opposite_edges_[t];
+      double d = adj.da[t];
+      if (with_ds) d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
+      half_da[b] = 0.5 * d;
       const double inv2a = inv_twice_area_[t];
       for (int k = 0; k < 3; ++k) {
         const int j = fe[k];
-        const double dt = adj.dtheta[j];
-        const double c = dt * len_[j] * inv2a;
-        // c s, s = (x_k − x_{k+1})·(x_{k+2} − x_{k+1}) / l²; the side from k + 1 to k is −side[k + 2].
-        const double cs = -dt * inv2a * dot(side[(k + 2) % 3], side[k]) * inv_len_[j];
-        normal_part[k] -= c;
-        normal_part[(k + 1) % 3] += c - cs;
-        normal_part[(k + 2) % 3] += cs;
+        q[k][b] = with_lengths ? 0.5 * adj.dl[j] * inv_len_[j] : 0.0;
+        c[k][b] = with_angles ? adj.dtheta[j] * len_[j] * inv2a : 0.0;
+        w[k][b] = with_angles ? -adj.dtheta[j] * inv2a : 0.0;
+        il[k][b] = with_angles ? inv_len_[j] : 0.0;
       }
     }
-    const double* n = normal_area_[t].n;
-    for (int v = 0; v < 3; ++v) {
-      double area[3], qr[3], a[3];
-      cross(n, side[v], area);  // 2 ∂a/∂x_v
-      cross(x[(v + 1) % 3], x[(v + 2) % 3], qr);
-      for (int i = 0; i < 3; ++i) a[i] = 0.5 * d * area[i] + dv * qr[i] + normal_part[v] * n[i] + along[v][i];
-      add(t, v, f[v], a);
+    for (int b = 0; b < m; ++b) {
+      double side[3][3];  // side[k]: the edge opposite corner k, from corner k + 1 to k + 2
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) side[k][i] = x[3 * ((k + 2) % 3) + i][b] - x[3 * ((k + 1) % 3) + i][b];
+      double along[3][3] = {};            // per corner, the lengths' gradient
+      double normal_part[3] = {0, 0, 0};  // per corner, the multiple of n the hinges add
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i)
+          along[(k + 1) % 3][i] -= q[k][b] * side[k][i], along[(k + 2) % 3][i] += q[k][b] * side[k][i];
+      for (int k = 0; k < 3; ++k) {
+        // c s, s = (x_k − x_{k+1})·(x_{k+2} − x_{k+1}) / l²; the side from k + 1 to k is −side[k + 2].
+        const double cs = w[k][b] * dot(side[(k + 2) % 3], side[k]) * il[k][b];
+        normal_part[k] -= c[k][b];
+        normal_part[(k + 1) % 3] += c[k][b] - cs;
+        normal_part[(k + 2) % 3] += cs;
+      }
+      const double nb[3] = {n[0][b], n[1][b], n[2][b]};
+      for (int v = 0; v < 3; ++v) {
+        const double p[3] = {x[3 * ((v + 1) % 3)][b], x[3 * ((v + 1) % 3) + 1][b], x[3 * ((v + 1) % 3) + 2][b]};
+        const double r[3] = {x[3 * ((v + 2) % 3)][b], x[3 * ((v + 2) % 3) + 1][b], x[3 * ((v + 2) % 3) + 2][b]};
+        double area[3], qr[3];
+        cross(nb, side[v], area);  // 2 ∂a/∂x_v
+        cross(p, r, qr);
+        for (int i = 0; i < 3; ++i)
+          out[3 * v + i][b] = half_da[b] * area[i] + dv * qr[i] + normal_part[v] * nb[i] + along[v][i];
+      }
+    }
+    for (int b = 0; b < m; ++b) {
+      const int t = first + b;
+      for (int v = 0; v < 3; ++v) {
+        const double a[3] = {out[3 * v][b], out[3 * v + 1][b], out[3 * v + 2][b]};
+        add(t, v, faces[t][v], a);
+      }
     }
   }
 }

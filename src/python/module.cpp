@@ -15,6 +15,7 @@
 #include "io/run_folder.h"
 #include "python/conversions.h"
 #include "util/error.h"
+#include "util/simd.h"
 #include "util/threads.h"
 #include "util/version.h"
 
@@ -162,6 +163,7 @@ py::object run(Scene& scene, const py::object& method, const py::object& out) {
 
 PYBIND11_MODULE(rbcshape, m) {
   using namespace rbc::python;
+  if (const std::string mismatch = rbc::simd_mismatch(); !mismatch.empty()) throw std::runtime_error(mismatch);
   m.doc() =
       "rbcshape: equilibrium shapes of red blood cells (Tan's nonlinear ADE model). Units: length µm, "
       "energy ε = 4.142e-21 J, gradient ε/µm.";
