@@ -1,14 +1,14 @@
 #pragma once
-// How a scatter over elements (each adding into a few vertices: a hinge into four, a face into
-// three) runs on several threads and still adds into every vertex in the serial order, so that a
-// gradient is bit for bit the same for any number of threads.
+// How a scatter over elements (each adding into a few vertices: backprop's faces into three) runs
+// on several threads and still adds into every vertex in the serial order, so that a gradient is
+// bit for bit the same for any number of threads.
 //
 // The elements are cut into contiguous chunks, one per thread. A chunk adds directly into the
 // vertices that no earlier chunk touches; an element's contribution to a vertex that an earlier
 // chunk touches is deferred, and the deferred ones are added after the chunks, chunk by chunk and
 // each in element order. Every vertex then receives its contributions in element order, as in the
-// serial loop. On the icosphere, whose elements come in a coherent order, about 1.5 % of the
-// contributions are deferred with two chunks at 40 962 vertices.
+// serial loop. On the icosphere, whose elements come in a coherent order, few are deferred (about
+// 1.5 % with two chunks at 40 962 vertices, when the edges had a pass of their own).
 #include <vector>
 
 namespace rbc::geometry {
