@@ -224,12 +224,14 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
 }
 
 // One pass over the faces, which adds all of a face's contributions to each of its corners at
-// once, so that every gradient entry is loaded and stored once per face. Each edge reaches the
-// vertices through its two faces, a half through each:
-//  * its length gradient ±ê at its ends, as ½ ∂U/∂l times the face's side along it over l;
-//  * its angle gradient, which is a multiple of each wing's own unit normal at that wing's three
-//    corners: the wing vertex −c n, the edge's ends c (1 − s) n and c s n, with c = ∂U/∂θ / h
-//    (h = 2a/l the wing height) and s the wing vertex's projection along the edge in units of l.
+// once, so that every gradient entry is loaded and stored once per face. Each edge reaches its
+// vertices through its two faces:
+//  * its length gradient ±ê at its ends, half through each face: ½ ∂U/∂l times the face's side
+//    along the edge, over l;
+//  * its angle gradient through each wing, as a multiple of that wing's own unit normal at the
+//    wing's three corners: the wing vertex −c n, the edge's ends c (1 − s) n and c s n, with
+//    c = ∂U/∂θ / h (h = 2a/l the wing height) and s the wing vertex's projection along the edge
+//    in units of l.
 // So a face gathers the adjoints of its own three edges and never reads a neighbour's normal:
 // at 160 000 vertices and more that was a cache miss per hinge.
 //
