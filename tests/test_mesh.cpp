@@ -85,22 +85,27 @@ TEST(TriMesh, EdgeTableFollowsTheHingeConvention) {
   }
 }
 
-// Each face lists its own three edges, ascending (backprop adds their edge-area adjoints in that
-// order), checked against the edges' end vertices rather than the table's construction.
-TEST(TriMesh, FaceEdgesAreEachFacesOwnThreeEdgesAscending) {
+// Each face lists its own three edges, the one opposite corner k at k (backprop adds each edge's
+// gradients through the corners in that order), checked against the edges' end vertices rather
+// than the table's construction.
+TEST(TriMesh, FaceEdgesAreEachFacesOwnThreeEdgesOppositeTheirCorners) {
   const auto s = mesh::unit_icosphere(2);
   const mesh::TriMesh& m = s.mesh;
   ASSERT_EQ(static_cast<int>(m.face_edges().size()), m.num_faces());
   for (int f = 0; f < m.num_faces(); ++f) {
     const auto& fe = m.face_edges()[f];
-    EXPECT_LT(fe[0], fe[1]);
-    EXPECT_LT(fe[1], fe[2]);
-    for (int j : fe) {
+    EXPECT_NE(fe[0], fe[1]);
+    EXPECT_NE(fe[1], fe[2]);
+    EXPECT_NE(fe[0], fe[2]);
+    for (int k = 0; k < 3; ++k) {
+      const int j = fe[k];
       const mesh::Edge& e = m.edges()[j];
       int shared = 0;
       for (int v : m.faces()[f]) shared += (v == e.v1) + (v == e.v2);
       EXPECT_EQ(shared, 2) << "face " << f << " edge " << j;
       EXPECT_TRUE(e.fa == f || e.fb == f) << "face " << f << " edge " << j;
+      const int corner = m.faces()[f][k];
+      EXPECT_TRUE(corner != e.v1 && corner != e.v2) << "face " << f << " corner " << k << " edge " << j;
     }
   }
 }

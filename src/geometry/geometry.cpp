@@ -62,16 +62,10 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       inv_twice_area_(mesh.num_faces()),
       normal_area_(mesh.num_faces()),
       theta_(mesh.num_edges()),
-      inv_edge_area_(mesh.num_edges()),
-      opposite_edges_(mesh.num_faces()) {
+      inv_edge_area_(mesh.num_edges()) {
   for (int j = 0; j < mesh.num_edges(); ++j) {
     const mesh::Edge& E = mesh.edges()[j];
     ends_[j] = {E.v1, E.v2}, wing_faces_[j] = {E.fa, E.fb};
-    // The wing vertex w3 is fa's corner opposite the edge, w4 fb's.
-    for (const auto& [t, w] : {std::pair{E.fa, E.w3}, std::pair{E.fb, E.w4}}) {
-      const mesh::Face& f = mesh.faces()[t];
-      opposite_edges_[t][std::find(f.begin(), f.end(), w) - f.begin()] = j;
-    }
   }
 }
 
@@ -240,6 +234,7 @@ void hinge_gradient(const double* e, double inv_l, const double* r3, const doubl
 template <class Add>
 void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& add) const {
   const auto& faces = mesh_.faces();
+  const auto& face_edges = mesh_.face_edges();  // the edge opposite corner k at k
   const bool with_ds = !adj.ds.empty();
   const bool with_lengths = computed_ & kLengths;
   const bool with_angles = computed_ & kAngles;
@@ -257,7 +252,7 @@ void Geometry::scatter_faces(const Adjoint& adj, int begin, int end, const Add& 
       for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) x[3 * k + i][b] = x_[3 * f[k] + i];
       for (int i = 0; i < 3; ++i) n[i][b] = normal_area_[t].n[i];
-      const auto& fe = opposite_edges_[t];
+      const auto& fe = face_edges[t];
       double d = adj.da[t];
       if (with_ds) d += adj.ds[fe[0]], d += adj.ds[fe[1]], d += adj.ds[fe[2]];
       half_da[b] = 0.5 * d;

@@ -91,9 +91,6 @@ class Geometry {
   };
   std::vector<NormalArea> normal_area_;
   std::vector<double> theta_, inv_edge_area_;  // per edge: θ, 1/a^s
-  // Per face its three edges, the one opposite corner k at k: backprop's face pass adds the
-  // hinges' angle gradients through the faces' corners.
-  std::vector<std::array<int, 3>> opposite_edges_;
   double volume_ = 0;
 
   // backprop's one element loop, handing every vertex its contribution through add(face, slot,

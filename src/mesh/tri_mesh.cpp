@@ -1,8 +1,10 @@
 #include "mesh/tri_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
+#include <utility>
 
 #include "util/error.h"
 
@@ -76,11 +78,13 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
       int d = g[0] + g[1] + g[2] - a - b;
       edges_.push_back({a, b, static_cast<int>(f), twin->second, c, d});
     }
-  // Edges are numbered in ascending order, so each face's list comes out sorted.
+  // The wing vertex w3 is fa's corner opposite the edge, w4 fb's.
   face_edges_.assign(faces_.size(), {0, 0, 0});
-  std::vector<int> filled(faces_.size(), 0);
   for (int j = 0; j < num_edges(); ++j)
-    for (int f : {edges_[j].fa, edges_[j].fb}) face_edges_[f][filled[f]++] = j;
+    for (const auto& [t, w] : {std::pair{edges_[j].fa, edges_[j].w3}, std::pair{edges_[j].fb, edges_[j].w4}}) {
+      const Face& f = faces_[t];
+      face_edges_[t][std::find(f.begin(), f.end(), w) - f.begin()] = j;
+    }
   check_vertex_manifold(nv_, faces_, source);
 }
 

@@ -29,7 +29,8 @@ class TriMesh {
   int num_edges() const { return static_cast<int>(edges_.size()); }
   const std::vector<Face>& faces() const { return faces_; }
   const std::vector<Edge>& edges() const { return edges_; }
-  /// The three edges of each face, in ascending edge index.
+  /// The three edges of each face, the one opposite corner k at k (Geometry::backprop adds each
+  /// edge's gradients through its faces' corners).
   const std::vector<std::array<int, 3>>& face_edges() const { return face_edges_; }
   /// Euler characteristic V − E + F (2 for a sphere).
   int euler_characteristic() const { return nv_ - num_edges() + num_faces(); }

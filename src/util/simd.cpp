@@ -3,10 +3,6 @@
 // Compiled without AVX2 whatever RBC_SIMD says: it must run on the processors it turns away.
 namespace rbc {
 
-const char* simd_level() {
-  return RBC_SIMD_AVX2 ? "avx2" : "off";
-}
-
 std::string simd_mismatch(bool cpu_has_avx2) {
   if (!RBC_SIMD_AVX2 || cpu_has_avx2) return {};
   return "this build of rbcshape uses AVX2 (CMake option RBC_SIMD, which chose it because the machine "

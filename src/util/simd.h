@@ -7,9 +7,6 @@
 
 namespace rbc {
 
-/// "avx2" or "off": what this build's geometry runs on.
-const char* simd_level();
-
 /// Empty when a processor with (or without) AVX2, as `cpu_has_avx2` says, runs this build; else
 /// the message that names the remedy.
 std::string simd_mismatch(bool cpu_has_avx2);
