@@ -17,22 +17,25 @@ option(RBC_FUZZ "Build the libFuzzer harnesses (clang; tools/fuzz sets this up)"
 option(RBC_MPI "rbcshape sweep --mpi (when MPI is found)" ON)
 option(RBC_PYTHON "The Python module (import rbcshape; when pybind11 is found)" ON)
 
-# The geometry's loops in AVX2 lanes (src/geometry/README.md): "auto" takes AVX2 when the machine
-# that configures has it, as a build for the machine it is made on; "off" runs on any x86-64.
-# A binary that finds itself on a processor without what it was built for says so (util/simd.h).
-set(RBC_SIMD auto CACHE STRING "SIMD for the geometry: auto, avx2 or off")
-set_property(CACHE RBC_SIMD PROPERTY STRINGS auto avx2 off)
+# The hot loops (geometry, the barrier law) in wide SIMD lanes (src/geometry/README.md): "auto"
+# takes the widest level the machine that configures runs (avx512, then avx2), as a build for the
+# machine it is made on; "off" runs on any x86-64. A binary that finds itself on a processor
+# without what it was built for says so (util/simd.h).
+set(RBC_SIMD auto CACHE STRING "SIMD for the hot loops: auto, avx512, avx2 or off")
+set_property(CACHE RBC_SIMD PROPERTY STRINGS auto avx512 avx2 off)
 if(RBC_SIMD STREQUAL "auto")
-  try_run(avx2_runs avx2_compiles ${CMAKE_BINARY_DIR}/avx2_probe ${CMAKE_SOURCE_DIR}/cmake/avx2_probe.cpp)
-  if(avx2_compiles AND avx2_runs EQUAL 0)
-    set(RBC_SIMD_LEVEL avx2)
+  try_run(simd_runs simd_compiles ${CMAKE_BINARY_DIR}/simd_probe ${CMAKE_SOURCE_DIR}/cmake/simd_probe.cpp
+          RUN_OUTPUT_VARIABLE simd_probed)
+  string(STRIP "${simd_probed}" simd_probed)
+  if(simd_compiles AND simd_runs EQUAL 0 AND simd_probed MATCHES "^(avx512|avx2|off)$")
+    set(RBC_SIMD_LEVEL ${simd_probed})
   else()
     set(RBC_SIMD_LEVEL off)
   endif()
-elseif(RBC_SIMD STREQUAL "avx2" OR RBC_SIMD STREQUAL "off")
+elseif(RBC_SIMD MATCHES "^(avx512|avx2|off)$")
   set(RBC_SIMD_LEVEL ${RBC_SIMD})
 else()
-  message(FATAL_ERROR "RBC_SIMD=${RBC_SIMD}: expected auto, avx2 or off")
+  message(FATAL_ERROR "RBC_SIMD=${RBC_SIMD}: expected auto, avx512, avx2 or off")
 endif()
 message(STATUS "rbcshape SIMD: ${RBC_SIMD_LEVEL} (RBC_SIMD=${RBC_SIMD})")
 

@@ -33,17 +33,22 @@ add_library(rbc_core STATIC
   ${RBC_VERSION_SOURCE}
 )
 add_dependencies(rbc_core rbc_git_describe)
-# The geometry's square roots never see a negative argument and nothing reads errno after them:
-# without errno they need no branch, and the update's stages of them run in SIMD lanes. With
-# RBC_SIMD resolved to avx2 those lanes are four wide (energy + gradient 0.90-0.92 of the time;
-# the same results bit for bit, since nothing is contracted or reassociated).
-set(geometry_options -fno-math-errno)
-if(RBC_SIMD_LEVEL STREQUAL "avx2")
-  list(APPEND geometry_options -mavx2)
+# The hot loops: the geometry's (geometry.cpp) and the barrier law's (barrier_integral.cpp,
+# law.cpp: Φ and its force for a batch of elements). Their square roots never see a negative
+# argument and nothing reads errno after them: without errno they need no branch, and the stages
+# of the update run in SIMD lanes. RBC_SIMD widens those lanes from two (SSE2) to four (avx2) or
+# eight (avx512), with the same results bit for bit: nothing is contracted into FMA (AVX-512 has
+# FMA of its own, hence -ffp-contract=off) or reassociated. Only these files, which include no
+# Eigen: the files that include Eigen must agree on its vector width.
+set(simd_options -fno-math-errno -ffp-contract=off)
+if(RBC_SIMD_LEVEL STREQUAL "avx512")
+  list(APPEND simd_options -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
+elseif(RBC_SIMD_LEVEL STREQUAL "avx2")
+  list(APPEND simd_options -mavx2)
 endif()
-set_source_files_properties(geometry/geometry.cpp PROPERTIES COMPILE_OPTIONS "${geometry_options}")
-set_source_files_properties(util/simd.cpp PROPERTIES COMPILE_DEFINITIONS
-                            RBC_SIMD_AVX2=$<STREQUAL:${RBC_SIMD_LEVEL},avx2>)
+set_source_files_properties(geometry/geometry.cpp energy/barrier_integral.cpp energy/law.cpp PROPERTIES COMPILE_OPTIONS
+                            "${simd_options}")
+set_source_files_properties(util/simd.cpp PROPERTIES COMPILE_DEFINITIONS RBC_SIMD_NAME="${RBC_SIMD_LEVEL}")
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rbc_core PUBLIC Eigen3::Eigen PRIVATE rbc_warnings ${CMAKE_DL_LIBS})
 if(RBC_OPENMP)

@@ -1,6 +1,12 @@
 // The barrier integral Φ_n against independent long-double quadrature, and its derivatives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
 #include "energy/barrier_integral.h"
 #include "energy/law.h"
 #include "support_quadrature.h"
@@ -37,9 +43,9 @@ TEST_P(BarrierAllLimits, SeriesAndClosedFormAgreeWhereTheyMeet) {
   for (double d : {r, -r, 0.5 * r, -0.5 * r}) EXPECT_NEAR(B.phi_series(d) / B.phi_closed(d), 1.0, 1e-13);
 }
 
-// The piecewise table phi() uses inside the series radius against the 64-term series it was made
-// from, across every piece (their centres, edges and between) and at the pieces' joins.
-TEST_P(BarrierAllLimits, TableMatchesTheSeriesAcrossItsPieces) {
+// The polynomial phi() uses inside the series radius against the 64-term series it was made
+// from, across the whole radius and at its ends.
+TEST_P(BarrierAllLimits, PolynomialMatchesTheSeriesAcrossTheRadius) {
   const auto [set, n] = GetParam();
   const auto [L, U] = kLimits[set];
   const BarrierIntegral B(L, U, n);
@@ -48,11 +54,61 @@ TEST_P(BarrierAllLimits, TableMatchesTheSeriesAcrossItsPieces) {
   for (int i = -1000; i <= 1000; ++i) {
     const double d = R * i / 1000.0;
     if (d == 0) continue;
-    worst = std::max(worst, std::abs(B.phi_table(d) / B.phi_series(d) - 1));
+    worst = std::max(worst, std::abs(B.phi_polynomial(d) / B.phi_series(d) - 1));
   }
   EXPECT_LT(worst, 1e-15) << "limits (" << L << ", " << U << ") n=" << n;
-  for (double d : {1e-150, -1e-150, 1e-12 * R, -R, R}) EXPECT_NEAR(B.phi_table(d) / B.phi_series(d), 1.0, 1e-15) << d;
-  EXPECT_EQ(B.phi_table(0.0), 0.0);
+  for (double d : {1e-150, -1e-150, 1e-12 * R, -R, R})
+    EXPECT_NEAR(B.phi_polynomial(d) / B.phi_series(d), 1.0, 1e-15) << d;
+  EXPECT_EQ(B.phi_polynomial(0.0), 0.0);
+  // The economisation's reason to be: well below the ~28 terms the series itself would need.
+  EXPECT_LE(B.degree(), 22) << "limits (" << L << ", " << U << ") n=" << n;
+}
+
+// δ across and beyond everything the batch must handle: inside the radius, on it, beyond it onto
+// the closed form, on the continuation, past the limits, NaN. 301 of them: more than one stage of
+// 128, and not a multiple of any lane count.
+std::vector<double> batch_deltas(double L, double U, double R) {
+  std::vector<double> d;
+  for (int i = 0; i < 301; ++i) {
+    const double f = (i - 150) / 150.0;  // −1 … 1
+    d.push_back(i % 7 == 3 ? f * (f < 0 ? -L : U) * 1.2 : f * R * 1.1);
+  }
+  d[0] = R, d[1] = -R, d[2] = 0, d[3] = std::nan(""), d[4] = L, d[5] = U, d[6] = 0.99 * L, d[7] = 0.99 * U;
+  return d;
+}
+
+TEST_P(BarrierAllLimits, BatchIsBitForBitTheOneAtATimeIntegral) {
+  const auto [set, n] = GetParam();
+  const auto [L, U] = kLimits[set];
+  const BarrierIntegral B(L, U, n);
+  const std::vector<double> d = batch_deltas(L, U, B.series_radius());
+  std::vector<double> phi(d.size()), force(d.size());
+  B.phi_force(d.data(), static_cast<int>(d.size()), phi.data(), force.data());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(phi[i]), std::bit_cast<std::uint64_t>(B.phi(d[i]))) << d[i];
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(force[i]), std::bit_cast<std::uint64_t>(B.force(d[i]))) << d[i];
+  }
+}
+
+TEST_P(BarrierAllLimits, BatchIsBitForBitTheOneAtATimeLawAndNamesTheContinuation) {
+  const auto [set, n] = GetParam();
+  const auto [L, U] = kLimits[set];
+  for (const bool continued : {false, true}) {
+    const BarrierLaw law(1.7, L, U, n, continued);
+    const std::vector<double> d = batch_deltas(L, U, 0.25 * std::min(-L, U));
+    std::vector<double> u(d.size()), du(d.size());
+    const bool extended = law.values(d.data(), static_cast<int>(d.size()), u.data(), du.data());
+    EXPECT_EQ(extended, continued);  // d holds points past 98 % of both limits
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const auto v = law(d[i]);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(u[i]), std::bit_cast<std::uint64_t>(v.u)) << d[i];
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(du[i]), std::bit_cast<std::uint64_t>(v.du)) << d[i];
+    }
+    // Inside the radius alone nothing lies on the continuation.
+    std::vector<double> inner(d.begin() + 8, d.begin() + 60);
+    for (double& x : inner) x = std::clamp(x, -0.2 * std::min(-L, U), 0.2 * std::min(-L, U));
+    EXPECT_FALSE(law.values(inner.data(), static_cast<int>(inner.size()), u.data(), du.data()));
+  }
 }
 
 TEST_P(BarrierAllLimits, ForceAndStiffnessAreTheDerivatives) {

@@ -7,18 +7,30 @@
 
 namespace {
 
-TEST(Simd, AProcessorWithAvx2RunsEveryBuild) {
-  EXPECT_EQ(rbc::simd_mismatch(true), "");
+// RBC_EXPECTED_SIMD is what CMake resolved RBC_SIMD to (tests/CMakeLists.txt), not the library's word.
+const std::string kLevel = RBC_EXPECTED_SIMD;
+
+TEST(Simd, AProcessorWithBothLevelsRunsEveryBuild) {
+  EXPECT_EQ(rbc::simd_mismatch({.avx2 = true, .avx512 = true}), "");
 }
 
-// RBC_EXPECTED_SIMD is what CMake resolved RBC_SIMD to (tests/CMakeLists.txt), not the library's word.
-TEST(Simd, AProcessorWithoutAvx2IsTurnedAwayOnlyByAnAvx2Build) {
-  const std::string m = rbc::simd_mismatch(false);
-  if (std::string(RBC_EXPECTED_SIMD) == "avx2") {
-    EXPECT_NE(m.find("no AVX2"), std::string::npos) << m;
+TEST(Simd, AProcessorWithoutAvx512IsTurnedAwayOnlyByAnAvx512Build) {
+  const std::string m = rbc::simd_mismatch({.avx2 = true, .avx512 = false});
+  if (kLevel == "avx512") {
+    EXPECT_NE(m.find("no AVX-512"), std::string::npos) << m;
     EXPECT_NE(m.find("-DRBC_SIMD=off"), std::string::npos) << m;
   } else {
     EXPECT_EQ(m, "");
+  }
+}
+
+TEST(Simd, AProcessorWithoutAvx2IsTurnedAwayByEverySimdBuild) {
+  const std::string m = rbc::simd_mismatch({});
+  if (kLevel == "off") {
+    EXPECT_EQ(m, "");
+  } else {
+    EXPECT_NE(m.find(kLevel == "avx2" ? "no AVX2" : "no AVX-512"), std::string::npos) << m;
+    EXPECT_NE(m.find("-DRBC_SIMD=off"), std::string::npos) << m;
   }
 }
 

@@ -185,8 +185,12 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
 
 TEST(Solvers, AllFourStretchTheSmallDiscocyteAlike) {
   // The load enters every solver's evaluations: the level-3 discocyte pulled with 30 pN along x.
+  // At the default gtol (3e-4) NLopt's line search ends at its rounding floor, and whether it gets
+  // there first is a coin toss: with history lengths 5, 8, 10, 12, 15 and 20 it stalled
+  // (1.6× short) in 3 of 6 runs, a different 3 for the roundings of two builds (2026-12-24). At
+  // 1e-3 it converged in all 8 runs tried; the diameters agree as well at either gtol.
   const std::vector<std::string> pulled = {"mesh.level=3", "load.force=\"30 pN\"", "model.diad_smoothing=1e-3",
-                                           "solver.max_evaluations=200000"};
+                                           "solver.max_evaluations=200000", "solver.gtol=1e-3"};
   const auto s = config::default_scene(pulled);
   const solver::Method methods[] = {solver::Method::Lbfgs, solver::Method::Nlopt, solver::Method::Ipopt,
                                     solver::Method::Verlet};

@@ -1,5 +1,6 @@
 #include "energy/barrier_integral.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,6 +31,40 @@ void add_partial_fractions(int a, int b, long double coef, long double W, std::v
   }
   for (int i = 1; i <= a; ++i) cp[i] += coef * binomial(a + b - i - 1, b - 1) / std::pow(W, a + b - i);
   for (int j = 1; j <= b; ++j) cq[j] += coef * binomial(a + b - j - 1, a - 1) / std::pow(W, a + b - j);
+}
+
+// ψ(Rt) = Σ_k psi[k] R^k t^k on t ∈ [−1, 1], as the monomials of its Chebyshev expansion cut where
+// the dropped tail is below 1e-17 of the constant coefficient (a degree ~10 lower than cutting the
+// power series itself at that accuracy: its terms fall only 4× per degree). In long double, from
+// the 64 terms of the series, whose own tail is below 1e-20 of ψ for n ≤ 10.
+std::vector<double> economised(const std::vector<long double>& psi, long double R) {
+  const int K = static_cast<int>(psi.size());
+  // T[k] holds t^k in the Chebyshev basis; t·T_0 = T_1 and t·T_j = (T_(j+1) + T_(j−1))/2.
+  std::vector<long double> cheb(K, 0.0L), power(K + 1, 0.0L), next(K + 1);
+  power[0] = 1.0L;
+  long double Rk = 1.0L;
+  for (int k = 0; k < K; ++k, Rk *= R) {
+    for (int j = 0; j <= k; ++j) cheb[j] += psi[k] * Rk * power[j];
+    std::fill(next.begin(), next.end(), 0.0L);
+    next[1] += power[0];
+    for (int j = 1; j <= k; ++j) next[j + 1] += power[j] / 2, next[j - 1] += power[j] / 2;
+    power.swap(next);
+  }
+  int degree = K - 1;
+  for (long double tail = 0; degree > 0 && tail + std::abs(cheb[degree]) < 1e-17L * std::abs(cheb[0]); --degree)
+    tail += std::abs(cheb[degree]);
+  // Back to monomials: T_0 = 1, T_1 = t, T_(j+1) = 2t T_j − T_(j−1).
+  std::vector<long double> mono(degree + 1, 0.0L), prev(degree + 2, 0.0L), cur(degree + 2, 0.0L), nxt(degree + 2);
+  prev[0] = 1.0L, cur[1] = 1.0L;
+  mono[0] = cheb[0];
+  for (int j = 1; j <= degree; ++j) {
+    for (int i = 0; i <= j; ++i) mono[i] += cheb[j] * cur[i];
+    std::fill(nxt.begin(), nxt.end(), 0.0L);
+    for (int i = 0; i <= j; ++i) nxt[i + 1] += 2 * cur[i];
+    for (int i = 0; i <= j; ++i) nxt[i] -= prev[i];
+    prev.swap(cur), cur.swap(nxt);
+  }
+  return {mono.begin(), mono.end()};
 }
 
 }  // namespace
@@ -76,20 +111,8 @@ BarrierIntegral::BarrierIntegral(double lower, double upper, int n) : lo_(lower)
   std::vector<long double> psi(kMaxSeriesTerms);  // ψ = Φ/δ² = Σ_k psi[k] δ^k
   for (int k = 0; k < kMaxSeriesTerms; ++k) psi[k] = H[k] / (k + 2), series_[k] = static_cast<double>(psi[k]);
   series_radius_ = 0.25 * std::min(-lo_, hi_);
-  // Piece p covers [−R + 2hp, −R + 2h(p + 1)], half-width h = R/kPieces; about its centre c,
-  // ψ(c + h t) = Σ_j a_j t^j with a_j = h^j Σ_k psi[k] C(k, j) c^(k−j).
-  const long double R = series_radius_, half = R / kPieces;
-  piece_scale_ = static_cast<double>(kPieces / (2 * R));
-  table_.assign(kPieces * kCoefficients, 0.0);
-  for (int p = 0; p < kPieces; ++p) {
-    const long double c = -R + half * (2 * p + 1);
-    for (int j = 0; j < kCoefficients; ++j) {
-      long double a = 0;
-      for (int k = kMaxSeriesTerms - 1; k >= j; --k) a = a * c + psi[k] * binomial(k, j);
-      // The Horner sum above is Σ_k psi[k] C(k, j) c^(k − j) (its powers of c count from j).
-      table_[p * kCoefficients + j] = static_cast<double>(a * std::pow(half, static_cast<long double>(j)));
-    }
-  }
+  inv_radius_ = 1 / series_radius_;
+  poly_ = economised(psi, series_radius_);
 }
 
 double BarrierIntegral::phi_series(double d) const {
@@ -122,6 +145,35 @@ double BarrierIntegral::phi_closed(double d) const {
     sum_p += pow_p, sum_q += pow_q;
   }
   return s;
+}
+
+void BarrierIntegral::phi_force(const double* d, int m, double* __restrict phi, double* __restrict force) const {
+  // In stages of at most kStage elements, whose t (then 1 + g) stays in the first level of cache.
+  constexpr int kStage = 128;
+  const double* c = poly_.data();
+  const int k_max = degree();
+  for (int first = 0; first < m; first += kStage) {
+    const int s = std::min(kStage, m - first);
+    const double* __restrict x = d + first;
+    double* __restrict u = phi + first;
+    double* __restrict f = force + first;
+    double t[kStage];
+    // Horner with the degree outermost: every element's chain advances one step per pass, so the
+    // passes have no dependence within them and fill the lanes.
+    for (int i = 0; i < s; ++i) t[i] = x[i] * inv_radius_, u[i] = c[k_max];
+    for (int k = k_max - 1; k >= 0; --k)
+      for (int i = 0; i < s; ++i) u[i] = u[i] * t[i] + c[k];
+    for (int i = 0; i < s; ++i) u[i] = x[i] * x[i] * u[i];
+    for (int i = 0; i < s; ++i) t[i] = 1.0 + 1.0 / ((x[i] - lo_) * (hi_ - x[i])), f[i] = t[i];
+    for (int k = 1; k < n_; ++k)
+      for (int i = 0; i < s; ++i) f[i] *= t[i];
+    for (int i = 0; i < s; ++i) f[i] *= x[i];
+    bool beyond = false;  // found in lanes, then fixed one at a time
+    for (int i = 0; i < s; ++i) beyond |= !(std::abs(x[i]) <= series_radius_);
+    if (beyond)
+      for (int i = 0; i < s; ++i)
+        if (!(std::abs(x[i]) <= series_radius_)) u[i] = this->phi(x[i]), f[i] = this->force(x[i]);
+  }
 }
 
 }  // namespace rbc::energy

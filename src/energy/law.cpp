@@ -11,6 +11,17 @@ BarrierLaw::BarrierLaw(double khat, double lower, double upper, int n, bool cont
   if (continued) cont_ = Continuation([this](double d) { return pure(d); }, lower, upper, fraction);
 }
 
+bool BarrierLaw::values(const double* d, int m, double* u, double* du) const {
+  phi_.phi_force(d, m, u, du);
+  for (int i = 0; i < m; ++i) u[i] *= khat_, du[i] *= khat_;
+  bool extended = false;
+  for (int i = 0; i < m; ++i) extended |= cont_.extends(d[i]);
+  if (extended)
+    for (int i = 0; i < m; ++i)
+      if (LawValue v; cont_.extend(d[i], v)) u[i] = v.u, du[i] = v.du;
+  return extended;
+}
+
 WlcPowLaw::WlcPowLaw(double ks, double l0, double x0, int q, bool continued, double fraction) : x0_(x0), q_(q) {
   if (!(x0 > 0 && x0 < 1))
     throw std::invalid_argument("WLC x0 = l0/lmax must lie in (0, 1), got " + std::to_string(x0));

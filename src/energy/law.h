@@ -80,6 +80,10 @@ class BarrierLaw {
   [[gnu::always_inline]] LawValue pure(double d) const {
     return {khat_ * phi_.phi(d), khat_ * phi_.force(d), khat_ * phi_.stiffness(d)};
   }
+  /// U and U′ at m values at once (the term loops' batches), bit for bit those of operator(),
+  /// and whether any δ lay on the continuation: the pure law in SIMD lanes, then the continuation
+  /// where it applies.
+  bool values(const double* d, int m, double* u, double* du) const;
   double lower() const { return phi_.lower(); }
   double upper() const { return phi_.upper(); }
   double khat() const { return khat_; }

@@ -243,6 +243,14 @@ struct DiadMeasure {
   }
   template <class Sink>
   void chain(const Geometry& g, double c, Sink& s) const {
+    if (corner <= 0 && eps <= 0) {  // the exact |θ| (the default), decided once rather than per edge
+      for (int j = 0; j < g.mesh().num_edges(); ++j) {
+        const double t = g.angle(j);
+        s.length(j, c * D0 * std::abs(t));
+        s.angle(j, c * D0 * g.length(j) * geometry::smooth_sign(t, 0));
+      }
+      return;
+    }
     for (int j = 0; j < g.mesh().num_edges(); ++j) {
       s.length(j, c * D0 * abs(g.angle(j)));
       s.angle(j, c * D0 * g.length(j) * sign(g.angle(j)));

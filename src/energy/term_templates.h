@@ -32,6 +32,22 @@ bool on_continuation(const L& law, double d) {
   else
     return false;
 }
+// U and U′ of a batch of δ, and whether any lay on the law's continuation: in SIMD lanes where the
+// law offers it (BarrierLaw::values), else one at a time.
+template <class L>
+bool values(const L& law, const double* d, int m, double* u, double* du) {
+  if constexpr (requires { law.values(d, m, u, du); }) {
+    return law.values(d, m, u, du);
+  } else {
+    bool extended = false;
+    for (int i = 0; i < m; ++i) {
+      const LawValue v = law(d[i]);
+      u[i] = v.u, du[i] = v.du;
+      extended |= on_continuation(law, d[i]);
+    }
+    return extended;
+  }
+}
 // Adds w ∇δ∇δᵀ over the vertices of one element's local gradient, lower blocks only.
 inline void add_outer(const LocalGradient& lg, double w, BlockSink& out) {
   out.add_outer(lg.vertex, lg.value, lg.count, w);
@@ -113,23 +129,27 @@ class ElementTermOf final : public Term {
       for (int first = begin; first < end; first += kBatch) {
         const int m = std::min(kBatch, end - first);
         for (int i = 0; i < m; ++i) d[i] = measure_.delta(g, first + i);
-        for (int i = 0; i < m; ++i) {
-          const LawValue v = law(d[i]);
-          u[i] = v.u, du[i] = v.du;
+        if (detail::values(law, d, m, u, du)) continued.store(true, std::memory_order_relaxed);
+        bool finite = true;  // almost always: then the chain and the sum run without a branch
+        for (int i = 0; i < m; ++i) finite &= std::isfinite(u[i]);
+        if (finite) {
+          if (adj) {
+            AdjointSink sink{*adj};
+            for (int i = 0; i < m; ++i) measure_.chain(g, first + i, weight(first + i) * du[i], sink);
+          }
+          for (int i = 0; i < m; ++i) s += weight(first + i) * u[i];
+          continue;
         }
         for (int i = 0; i < m; ++i) {
-          if (detail::on_continuation(law, d[i])) continued.store(true, std::memory_order_relaxed);
           if (!std::isfinite(u[i])) {
             s += kInf;
             continue;
           }
-          const int e = first + i;
-          const double w = weight(e);
           if (adj) {
             AdjointSink sink{*adj};
-            measure_.chain(g, e, w * du[i], sink);
+            measure_.chain(g, first + i, weight(first + i) * du[i], sink);
           }
-          s += w * u[i];
+          s += weight(first + i) * u[i];
         }
       }
       return s;
