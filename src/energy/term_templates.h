@@ -116,11 +116,12 @@ class ElementTermOf final : public Term {
   // Each element writes only its own adjoint entries, so the loop may run in parallel; an
   // element past a limit makes the sum +inf, and the first such element is then named.
   //
-  // The elements go through in batches of kBatch, one stage at a time: δ, the law, then the chain
-  // rule and the sum. The law is a long dependent chain per element (a degree-8 Horner); alone in
-  // its loop, the core overlaps the chains of several elements, which it cannot when each sits
-  // among an element's loads and stores. Every element's arithmetic, and the order of the sum,
-  // are those of one element at a time.
+  // The elements go through in batches of kBatch, one stage at a time: δ, the law (the barrier
+  // law for the whole batch in SIMD lanes, BarrierLaw::values), then the chain rule and the sum.
+  // When every energy of the batch is finite, as it nearly always is, the chain and the sum are
+  // loops without a branch per element (one per element, which kept the compiler from
+  // interleaving elements, cost ~10 % of an evaluation). Every element's arithmetic, and the
+  // order of the sum, are those of one element at a time.
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
     std::atomic<bool> continued{false};  // rare, so a relaxed store where it happens

@@ -1,15 +1,17 @@
 // Microbenchmarks of the hot path (issue: speed): energy and energy + gradient of each term and
 // of the whole classic and nonlinear models (levels 3–7, 642 … 163 842 vertices), the
-// preconditioner build and apply (levels 3–6) and the vertex factorisation alone (3–7). Each
-// reports the cost per vertex (counter ns_per_vertex), so linear scaling shows as a flat counter.
-// Not a test: tools/bench/speed turns the output into the target table and the cost-vs-vertices
-// slope.
+// preconditioner build and apply (levels 3–6), the vertex factorisation alone (3–7) and the
+// barrier law alone, one element at a time and in batches. Each reports the cost per vertex
+// (counter ns_per_vertex; the law per element), so linear scaling shows as a flat counter. Not a
+// test: tools/bench/speed turns the output into the target table and the cost-vs-vertices slope.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "analysis/shape_measures.h"
+#include "energy/law.h"
 #include "energy/model.h"
 #include "mesh/shapes.h"
 #include "solver/preconditioner.h"
@@ -87,6 +89,31 @@ void BM_ContactSearch(benchmark::State& state) {
   std::vector<double> g(model.dimension());
   for (auto _ : state) benchmark::DoNotOptimize(model.evaluate(c.x, g).total);
   per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+// The barrier law alone (the spring's limits, n = 2), 128 δ across its series radius: one element
+// at a time (operator(), as the Gauss–Newton blocks call it; arg 0) and the batch in SIMD lanes
+// (values, as the terms call it; arg 1). Counter: ns per element.
+void BM_BarrierLaw(benchmark::State& state) {
+  constexpr int kCount = 128;
+  const energy::BarrierLaw law(1.0, -0.8, 1.5, 2, true);
+  std::vector<double> d(kCount), u(kCount), du(kCount);
+  for (int i = 0; i < kCount; ++i) d[i] = 0.19 * std::sin(0.7 * i);
+  for (auto _ : state) {
+    if (state.range(0)) {
+      law.values(d.data(), kCount, u.data(), du.data());
+    } else {
+      for (int i = 0; i < kCount; ++i) {
+        const energy::LawValue v = law(d[i]);
+        u[i] = v.u, du[i] = v.du;
+      }
+    }
+    benchmark::DoNotOptimize(u.data());
+    benchmark::DoNotOptimize(du.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_element"] =
+      benchmark::Counter(kCount, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void models(benchmark::internal::Benchmark* b) {
@@ -168,6 +195,7 @@ BENCHMARK(BM_VertexFactorisation)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Evaluate)->Apply(models)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Evaluate)->Name("BM_Term")->Apply(terms)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BarrierLaw)->ArgName("batch")->Arg(0)->Arg(1);
 BENCHMARK(BM_ContactSearch)->ArgName("level")->DenseRange(3, 7)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PreconditionerBuild)
     ->ArgNames({"level", "full"})
