@@ -65,15 +65,16 @@ TEST_P(BarrierAllLimits, PolynomialMatchesTheSeriesAcrossTheRadius) {
 }
 
 // δ across and beyond everything the batch must handle: inside the radius, on it, beyond it onto
-// the closed form, on the continuation, past the limits, NaN. 301 of them: more than one stage of
-// 128, and not a multiple of any lane count.
+// the closed form, on the continuation, on the limits and past them (no NaN: the sanitized tests
+// trap the comparisons of any code with one). 301 of them: more than one stage of 128, and not a
+// multiple of any lane count.
 std::vector<double> batch_deltas(double L, double U, double R) {
   std::vector<double> d;
   for (int i = 0; i < 301; ++i) {
     const double f = (i - 150) / 150.0;  // −1 … 1
     d.push_back(i % 7 == 3 ? f * (f < 0 ? -L : U) * 1.2 : f * R * 1.1);
   }
-  d[0] = R, d[1] = -R, d[2] = 0, d[3] = std::nan(""), d[4] = L, d[5] = U, d[6] = 0.99 * L, d[7] = 0.99 * U;
+  d[0] = R, d[1] = -R, d[2] = 0, d[3] = 1e30, d[4] = L, d[5] = U, d[6] = 0.99 * L, d[7] = 0.99 * U;
   return d;
 }
 

@@ -36,10 +36,11 @@ void add_partial_fractions(int a, int b, long double coef, long double W, std::v
 // ψ(Rt) = Σ_k psi[k] R^k t^k on t ∈ [−1, 1], as the monomials of its Chebyshev expansion cut where
 // the dropped tail is below 1e-17 of the constant coefficient (a degree ~10 lower than cutting the
 // power series itself at that accuracy: its terms fall only 4× per degree). In long double, from
-// the 64 terms of the series, whose own tail is below 1e-20 of ψ for n ≤ 10.
+// the 64 terms of the series (at |t| = 1 its k-th term is ~k^(n−1) 4^(−k) of ψ: ~1e-23 at k = 64
+// for n = 10).
 std::vector<double> economised(const std::vector<long double>& psi, long double R) {
   const int K = static_cast<int>(psi.size());
-  // T[k] holds t^k in the Chebyshev basis; t·T_0 = T_1 and t·T_j = (T_(j+1) + T_(j−1))/2.
+  // power holds t^k in the Chebyshev basis; t·T_0 = T_1 and t·T_j = (T_(j+1) + T_(j−1))/2.
   std::vector<long double> cheb(K, 0.0L), power(K + 1, 0.0L), next(K + 1);
   power[0] = 1.0L;
   long double Rk = 1.0L;
@@ -157,19 +158,26 @@ void BarrierIntegral::phi_force(const double* d, int m, double* __restrict phi, 
     const double* __restrict x = d + first;
     double* __restrict u = phi + first;
     double* __restrict f = force + first;
-    double t[kStage];
+    // Elements beyond R are redone one at a time below; in the lanes they stand in as δ = 0, so
+    // that no lane divides by zero at a limit or overflows far past one (the sanitized tests trap
+    // both).
+    double y[kStage], t[kStage];
+    bool beyond = false;
+    for (int i = 0; i < s; ++i) {
+      const bool inside = std::abs(x[i]) <= series_radius_;
+      y[i] = inside ? x[i] : 0.0;
+      beyond |= !inside;
+    }
     // Horner with the degree outermost: every element's chain advances one step per pass, so the
     // passes have no dependence within them and fill the lanes.
-    for (int i = 0; i < s; ++i) t[i] = x[i] * inv_radius_, u[i] = c[k_max];
+    for (int i = 0; i < s; ++i) t[i] = y[i] * inv_radius_, u[i] = c[k_max];
     for (int k = k_max - 1; k >= 0; --k)
       for (int i = 0; i < s; ++i) u[i] = u[i] * t[i] + c[k];
-    for (int i = 0; i < s; ++i) u[i] = x[i] * x[i] * u[i];
-    for (int i = 0; i < s; ++i) t[i] = 1.0 + 1.0 / ((x[i] - lo_) * (hi_ - x[i])), f[i] = t[i];
+    for (int i = 0; i < s; ++i) u[i] = y[i] * y[i] * u[i];
+    for (int i = 0; i < s; ++i) t[i] = 1.0 + 1.0 / ((y[i] - lo_) * (hi_ - y[i])), f[i] = t[i];
     for (int k = 1; k < n_; ++k)
       for (int i = 0; i < s; ++i) f[i] *= t[i];
-    for (int i = 0; i < s; ++i) f[i] *= x[i];
-    bool beyond = false;  // found in lanes, then fixed one at a time
-    for (int i = 0; i < s; ++i) beyond |= !(std::abs(x[i]) <= series_radius_);
+    for (int i = 0; i < s; ++i) f[i] *= y[i];
     if (beyond)
       for (int i = 0; i < s; ++i)
         if (!(std::abs(x[i]) <= series_radius_)) u[i] = this->phi(x[i]), f[i] = this->force(x[i]);
