@@ -162,11 +162,11 @@ void BarrierIntegral::phi_force(const double* d, int m, double* __restrict phi, 
     // that no lane divides by zero at a limit or overflows far past one (the sanitized tests trap
     // both).
     double y[kStage], t[kStage];
-    bool beyond = false;
+    int beyond = 0;  // an int and no branch, so that this loop too runs in lanes
     for (int i = 0; i < s; ++i) {
-      const bool inside = std::abs(x[i]) <= series_radius_;
-      y[i] = inside ? x[i] : 0.0;
-      beyond |= !inside;
+      const int outside = !(std::abs(x[i]) <= series_radius_);
+      y[i] = outside ? 0.0 : x[i];
+      beyond |= outside;
     }
     // Horner with the degree outermost: every element's chain advances one step per pass, so the
     // passes have no dependence within them and fill the lanes.
