@@ -10,7 +10,7 @@
 //    (16–21 for n = 1–4: the nearest pole of ψ is at 4R, so the Chebyshev coefficients fall ~8×
 //    per degree). It replaced a 32-piece table of degree-8 pieces: twice the multiply-adds, but
 //    with the same coefficients for every element, so a batch of elements (phi_force, the term
-//    loops) runs in SIMD lanes with no per-element gather (the law 3× faster);
+//    loops) runs in SIMD lanes with no per-element gather (1.5 against ~6.8 ns per element);
 //  * the closed form of docs/model.md §5.3 for any integer n ≥ 1, with every
 //    ∫p^(−i) written through log1p/expm1 so that no single piece cancels.
 // docs/model.md §5.3 suggests Gauss–Legendre for small δ; the polynomial is as accurate and
