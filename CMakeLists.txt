@@ -25,7 +25,7 @@ set(RBC_SIMD auto CACHE STRING "SIMD for the hot loops: auto, avx512, avx2 or of
 set_property(CACHE RBC_SIMD PROPERTY STRINGS auto avx512 avx2 off)
 if(RBC_SIMD STREQUAL "auto")
   try_run(simd_runs simd_compiles ${CMAKE_BINARY_DIR}/simd_probe ${CMAKE_SOURCE_DIR}/cmake/simd_probe.cpp
-          RUN_OUTPUT_VARIABLE simd_probed)
+          CMAKE_FLAGS -DINCLUDE_DIRECTORIES=${CMAKE_SOURCE_DIR}/src RUN_OUTPUT_VARIABLE simd_probed)
   string(STRIP "${simd_probed}" simd_probed)
   if(simd_compiles AND simd_runs EQUAL 0 AND simd_probed MATCHES "^(avx512|avx2|off)$")
     set(RBC_SIMD_LEVEL ${simd_probed})

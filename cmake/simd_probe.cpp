@@ -1,10 +1,10 @@
 // Configure-time probe (CMakeLists.txt, RBC_SIMD=auto): prints the widest SIMD level the building
-// machine runs, as RBC_SIMD spells it (the AVX-512 level needs its F, VL and DQ parts).
+// machine runs, as RBC_SIMD spells it, by the test the programs make (util/simd.h).
 #include <cstdio>
 
+#include "util/simd.h"
+
 int main() {
-  __builtin_cpu_init();
-  const bool avx512 =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
-  std::puts(avx512 ? "avx512" : __builtin_cpu_supports("avx2") ? "avx2" : "off");
+  const rbc::CpuSimd cpu = rbc::this_cpu();
+  std::puts(cpu.avx512 ? "avx512" : cpu.avx2 ? "avx2" : "off");
 }

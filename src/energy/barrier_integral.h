@@ -33,7 +33,7 @@ class BarrierIntegral {
   double upper() const { return hi_; }
   int n() const { return n_; }
 
-  /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU). Inline, as the table it reads.
+  /// Φ_n(δ); +inf when δ is not strictly inside (δL, δU). Inline, as the polynomial it evaluates.
   double phi(double d) const {
     if (!(d > lo_ && d < hi_)) return kInf;
     return std::abs(d) <= series_radius_ ? phi_polynomial(d) : phi_closed(d);

@@ -14,12 +14,8 @@ BarrierLaw::BarrierLaw(double khat, double lower, double upper, int n, bool cont
 bool BarrierLaw::values(const double* d, int m, double* u, double* du) const {
   phi_.phi_force(d, m, u, du);
   for (int i = 0; i < m; ++i) u[i] *= khat_, du[i] *= khat_;
-  // Continuation::extends, written without its branches so that the test runs in lanes.
-  int extended = 0;
-  if (cont_.enabled()) {
-    const double lo = cont_.lower_switch(), hi = cont_.upper_switch();
-    for (int i = 0; i < m; ++i) extended |= !(d[i] >= lo) | !(d[i] <= hi);
-  }
+  int extended = 0;  // an int OR, so that the test runs in lanes
+  for (int i = 0; i < m; ++i) extended |= cont_.extends(d[i]);
   if (extended)
     for (int i = 0; i < m; ++i)
       if (LawValue v; cont_.extend(d[i], v)) u[i] = v.u, du[i] = v.du;

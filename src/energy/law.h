@@ -34,8 +34,9 @@ class Continuation {
   bool enabled() const { return enabled_; }
   double lower_switch() const { return lo_; }
   double upper_switch() const { return hi_; }
-  /// Whether δ lies in an extended region (beyond a switch point).
-  bool extends(double d) const { return enabled_ && !(d >= lo_ && d <= hi_); }
+  /// Whether δ lies in an extended region (beyond a switch point). Without branches, so that a
+  /// loop of these tests runs in SIMD lanes (BarrierLaw::values).
+  bool extends(double d) const { return enabled_ & (!(d >= lo_) | !(d <= hi_)); }
   /// True if δ lies in an extended region; then `out` holds the Taylor polynomial there.
   bool extend(double d, LawValue& out) const {
     if (!extends(d)) return false;

@@ -120,8 +120,9 @@ class ElementTermOf final : public Term {
   // law for the whole batch in SIMD lanes, BarrierLaw::values), then the chain rule and the sum.
   // When every energy of the batch is finite, as it nearly always is, the chain and the sum are
   // loops without a branch per element (one per element, which kept the compiler from
-  // interleaving elements, cost ~10 % of an evaluation). Every element's arithmetic, and the
-  // order of the sum, are those of one element at a time.
+  // interleaving elements, cost ~10 % of an evaluation; one loop of each kind for both cases, the
+  // test hoisted, still 2–4 %). Every element's arithmetic, and the order of the sum, are those
+  // of one element at a time.
   template <class L>
   double run(const L& law, const Geometry& g, Adjoint* adj, Violation* violation) const {
     std::atomic<bool> continued{false};  // rare, so a relaxed store where it happens

@@ -15,11 +15,4 @@ std::string simd_mismatch(CpuSimd cpu) {
          isa + ": rebuild here, or with -DRBC_SIMD=off to run anywhere";
 }
 
-std::string simd_mismatch() {
-  __builtin_cpu_init();
-  return simd_mismatch({__builtin_cpu_supports("avx2") != 0, __builtin_cpu_supports("avx512f") &&
-                                                                 __builtin_cpu_supports("avx512vl") &&
-                                                                 __builtin_cpu_supports("avx512dq")});
-}
-
 }  // namespace rbc
