@@ -1,12 +1,14 @@
 #include "solver/sparse_factor.h"
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #ifdef RBC_HAVE_CHOLMOD
 #include <cholmod.h>
 
 #include "solver/cholmod_allocator.h"
+#include "solver/triangular_solve.h"
 #endif
 #if defined(_OPENMP)
 #include <omp.h>
@@ -80,6 +82,9 @@ struct SparseFactor::Impl {
   bool compact = false;          // ... and factorised supernodally, so solved from S
   cholmod_factor* S = nullptr;
   std::vector<std::size_t> source;  // S's value k is L's value source[k]
+  // S's solves with three columns (the vertex preconditioner's x, y, z, and its Woodbury
+  // columns), on two threads (triangular_solve.h); other shapes go to cholmod_solve2.
+  std::unique_ptr<TriangularSolve> three;
 
   void make_compact_copy(cholmod_sparse& A) {
     S = cholmod_copy_factor(L, &c);
@@ -133,6 +138,7 @@ struct SparseFactor::Impl {
   }
   // x = K⁻¹ b for the columns of b (rows × cols, column-major).
   void solve(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
+    if (three && cols == 3) return three->solve(b, x);
     cholmod_dense B = view(b, rows, cols);
     cholmod_solve2(CHOLMOD_A, compact ? S : L, &B, nullptr, &X, nullptr, &Y, &E, &c);
     const double* result = static_cast<const double*>(X->x);
@@ -220,7 +226,11 @@ bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
     } else {
       impl_->make_compact_copy(A);
       if (!impl_->S) return false;
+      const cholmod_factor& S = *impl_->S;
+      impl_->three = std::make_unique<TriangularSolve>(static_cast<int>(S.n), static_cast<const int*>(S.p),
+                                                       static_cast<const int*>(S.i), static_cast<const int*>(S.Perm));
     }
+    impl_->three->set_values(static_cast<const double*>(impl_->S->x));
   }
   return true;
 }

@@ -14,7 +14,8 @@ class SparseFactor {
   /// How the factor is stored. Supernodal: dense blocks (BLAS-3) for the factorisation and the
   /// solves, which pays where the factor fills, as the full Gauss–Newton matrix's does. Compact,
   /// where it stays sparse, as the vertex matrix's 1-ring does: from 10 000 rows factorised in
-  /// blocks, then solved from a simplicial copy without the blocks' padding; below, simplicial
+  /// blocks, then solved from a simplicial copy without the blocks' padding (three columns at a
+  /// time on two threads, triangular_solve.h); below, simplicial
   /// throughout (src/solver/README.md). Eigen's fallback is always its simplicial LDLᵀ.
   enum class Storage { Supernodal, Compact };
   /// `block`: K is made of block×block blocks (3 for a matrix over the vertices' x, y, z), and

@@ -1,0 +1,44 @@
+#pragma once
+// The solves with a sparse Cholesky factor, x = Pᵀ L⁻ᵀ L⁻¹ P b for the three columns (x, y, z)
+// of the vertex preconditioner, on two threads: the factor's elimination tree splits below its
+// top separator into two subtrees whose columns touch nothing of each other's, so the forward
+// solve runs them side by side (each adding what it owes the separator into a buffer of its
+// own, added after both in a fixed order) and the backward solve likewise after the separator.
+// The arithmetic is the same for one thread or two, so the result is bit for bit the same.
+//
+// Against cholmod_solve2 on the same factor (rbc_bench BM_PreconditionerApply, the whole apply):
+// level 6 2.1 against 4.1 ms on two threads, 4.5 against 4.2 on one (level 5: 0.41 and 0.71
+// against 0.62 ms). Values in single precision were tried: 3.8 ms on one thread at level 6, the
+// same 2.15 on two, so they stay double and the preconditioner is the factorised matrix's.
+#include <vector>
+
+namespace rbc::solver {
+
+class TriangularSolve {
+ public:
+  /// The pattern of L (order n, compressed columns p, i, each column's rows sorted with the
+  /// diagonal first, as a Cholesky factor's) and the permutation P (row k of P b is b[perm[k]]).
+  TriangularSolve(int n, const int* p, const int* i, const int* perm);
+  /// L's values in the pattern's order (after each factorisation).
+  void set_values(const double* x);
+  /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with three columns of n (column-major); x likewise.
+  void solve(const double* b, double* x) const;
+  /// The first column of the top separator (n when the tree does not split) and of the second
+  /// subtree: columns [0, second) and [second, separator) are the two subtrees.
+  int separator() const { return separator_; }
+  int second() const { return second_; }
+
+ private:
+  void forward(int begin, int end, double* owed) const;
+  void backward(int begin, int end) const;
+
+  int n_;
+  std::vector<int> p_, i_, perm_;
+  std::vector<double> value_;     // off-diagonal entries (the diagonal's slots unused)
+  std::vector<double> inv_diag_;  // 1/L_jj
+  int separator_, second_;
+  mutable std::vector<double> y_;  // P b, then the solution, three per row
+  mutable std::vector<double> owed_[2];
+};
+
+}  // namespace rbc::solver

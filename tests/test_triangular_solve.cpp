@@ -1,0 +1,132 @@
+// The two-thread solves with a Cholesky factor (solver/triangular_solve.h): on a grid ordered by
+// one nested dissection by hand, so that the split is known, and on a chain, whose tree does not
+// split. Each solve is checked against a dense solve of the matrix it factorises.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "solver/triangular_solve.h"
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+namespace {
+
+using namespace rbc;
+
+// The shifted Laplacian of a w × h grid (natural numbering, row by row): SPD.
+Eigen::MatrixXd grid_matrix(int w, int h) {
+  const int n = w * h;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  auto link = [&](int a, int b) { A(a, b) -= 1, A(b, a) -= 1, A(a, a) += 1, A(b, b) += 1; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      A(w * y + x, w * y + x) += 0.1 + 0.01 * x;
+      if (x + 1 < w) link(w * y + x, w * y + x + 1);
+      if (y + 1 < h) link(w * y + x, w * (y + 1) + x);
+    }
+  return A;
+}
+
+// L of A(perm, perm) in compressed columns, its structural zeros (exact zeros of the dense
+// Cholesky: the halves that the separator parts) dropped.
+struct Factor {
+  std::vector<int> p{0}, i;
+  std::vector<double> x;
+};
+Factor factor_of(const Eigen::MatrixXd& A, const std::vector<int>& perm) {
+  const int n = static_cast<int>(A.rows());
+  Eigen::MatrixXd B(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) B(r, c) = A(perm[r], perm[c]);
+  const Eigen::MatrixXd L = B.llt().matrixL();
+  Factor f;
+  for (int c = 0; c < n; ++c) {
+    for (int r = c; r < n; ++r)
+      if (L(r, c) != 0) f.i.push_back(r), f.x.push_back(L(r, c));
+    f.p.push_back(static_cast<int>(f.i.size()));
+  }
+  return f;
+}
+
+Eigen::MatrixXd right_hand_sides(int n) {
+  Eigen::MatrixXd b(n, 3);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < 3; ++c) b(r, c) = std::cos(0.37 * r + 1.3 * c);
+  return b;
+}
+
+Eigen::MatrixXd solve_on(int threads, const solver::TriangularSolve& s, const Eigen::MatrixXd& b) {
+#if defined(_OPENMP)
+  const int original = omp_get_max_threads();
+  omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+  Eigen::MatrixXd x(b.rows(), 3);
+  s.solve(b.data(), x.data());
+#if defined(_OPENMP)
+  omp_set_num_threads(original);
+#endif
+  return x;
+}
+
+// A 15 × 7 grid: the 7 × 7 blocks left and right of the middle column, then that column. The
+// bands of each block make its tree a chain, so both end below the separator's first column.
+TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
+  const int w = 15, h = 7, n = w * h;
+  std::vector<int> perm;
+  for (int part : {0, 1, 2})
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if ((part == 0 && x < 7) || (part == 1 && x > 7) || (part == 2 && x == 7)) perm.push_back(w * y + x);
+  // Within a block the numbering is row by row, which is not a band of width 1 in the 7 × 7 block
+  // but still gives each column its parent just after it (the next grid cell is a neighbour or
+  // fills in): the tree of each block is a chain.
+  const Eigen::MatrixXd A = grid_matrix(w, h);
+  const Factor f = factor_of(A, perm);
+  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
+  s.set_values(f.x.data());
+  EXPECT_EQ(s.separator(), n - h);
+  EXPECT_EQ(s.second(), 49);
+  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
+  const Eigen::MatrixXd one = solve_on(1, s, b), two = solve_on(2, s, b);
+  EXPECT_LT((one - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0) << "one thread and two must agree bit for bit";
+}
+
+// A chain (a path graph in its own order): every column has one child, nothing to split.
+TEST(TriangularSolve, AChainIsSolvedSerially) {
+  const int n = 50;
+  const Eigen::MatrixXd A = grid_matrix(n, 1);
+  std::vector<int> perm(n);
+  for (int k = 0; k < n; ++k) perm[k] = n - 1 - k;
+  const Factor f = factor_of(A, perm);
+  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
+  s.set_values(f.x.data());
+  EXPECT_EQ(s.separator(), n);
+  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
+  EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
+}
+
+// A tree whose halves do not come in two contiguous ranges (columns of both halves interleaved):
+// the split is refused, and the solve is still right.
+TEST(TriangularSolve, RefusesASplitThatIsNotContiguous) {
+  const int w = 15, h = 7, n = w * h;
+  std::vector<int> perm;
+  for (int y = 0; y < h; ++y)  // left and right cells alternate, then the middle column
+    for (int x = 0; x < 7; ++x) perm.push_back(w * y + x), perm.push_back(w * y + 8 + x);
+  for (int y = 0; y < h; ++y) perm.push_back(w * y + 7);
+  const Eigen::MatrixXd A = grid_matrix(w, h);
+  const Factor f = factor_of(A, perm);
+  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
+  s.set_values(f.x.data());
+  EXPECT_EQ(s.separator(), n);
+  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
+  EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
+}
+
+}  // namespace
