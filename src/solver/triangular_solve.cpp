@@ -21,6 +21,7 @@ TriangularSolve::TriangularSolve(int n, const int* p, const int* i, const int* p
       separator_(n),
       second_(n),
       y_(3 * static_cast<std::size_t>(n)) {
+  find_pairs();
   std::vector<int> children(n, 0), first(n);  // first: the lowest column of each subtree
   for (int j = 0; j < n; ++j) first[j] = j;
   for (int j = 0; j < n; ++j)
@@ -48,6 +49,19 @@ TriangularSolve::TriangularSolve(int n, const int* p, const int* i, const int* p
       if (i[k] < top && (j < cut) != (i[k] < cut)) return;
   separator_ = top, second_ = cut;
   for (auto& owed : owed_) owed.resize(3 * static_cast<std::size_t>(n - top));
+  pair_[cut - 1] = pair_[top - 1] = 0;  // no pair across the halves or into the separator
+}
+
+// Column j pairs with j + 1 when j + 1 is its first row below the diagonal and the rest of
+// their patterns agree: a two-column supernode, whose rows below both are read once for both.
+void TriangularSolve::find_pairs() {
+  pair_.assign(n_, 0);
+  for (int j = 0; j + 1 < n_; ++j) {
+    const int a = p_[j], b = p_[j + 1], len = p_[j + 2] - b - 1;
+    if (b - a != len + 2 || i_[a + 1] != j + 1 || !std::equal(&i_[a + 2], &i_[a + 2] + len, &i_[b + 1])) continue;
+    pair_[j] = 1;
+    ++j;
+  }
 }
 
 void TriangularSolve::set_values(const double* x) {
@@ -62,23 +76,54 @@ void TriangularSolve::set_values(const double* x) {
 void TriangularSolve::forward(int begin, int end, double* owed) const {
   double* y = y_.data();
   const int split = owed ? separator_ : n_;
+  auto target = [&](int r) { return r < split ? &y[3 * r] : &owed[3 * (r - separator_)]; };
   for (int j = begin; j < end; ++j) {
-    const double d = inv_diag_[j];
-    const double y0 = y[3 * j] * d, y1 = y[3 * j + 1] * d, y2 = y[3 * j + 2] * d;
-    y[3 * j] = y0, y[3 * j + 1] = y1, y[3 * j + 2] = y2;
-    for (int k = p_[j] + 1; k < p_[j + 1]; ++k) {
-      const double l = value_[k];
-      const int r = i_[k];
-      double* to = r < split ? &y[3 * r] : &owed[3 * (r - separator_)];
-      to[0] -= l * y0, to[1] -= l * y1, to[2] -= l * y2;
+    double* yj = &y[3 * j];
+    const double d = inv_diag_[j], a0 = yj[0] * d, a1 = yj[1] * d, a2 = yj[2] * d;
+    yj[0] = a0, yj[1] = a1, yj[2] = a2;
+    if (!pair_[j]) {
+      for (int k = p_[j] + 1; k < p_[j + 1]; ++k) {
+        const double l = value_[k];
+        double* to = target(i_[k]);
+        to[0] -= l * a0, to[1] -= l * a1, to[2] -= l * a2;
+      }
+      continue;
     }
+    const double c = value_[p_[j] + 1], e = inv_diag_[j + 1];
+    const double b0 = (yj[3] - c * a0) * e, b1 = (yj[4] - c * a1) * e, b2 = (yj[5] - c * a2) * e;
+    yj[3] = b0, yj[4] = b1, yj[5] = b2;
+    const int from_a = p_[j] + 2, from_b = p_[j + 1] + 1, len = p_[j + 2] - from_b;
+    for (int t = 0; t < len; ++t) {
+      const double la = value_[from_a + t], lb = value_[from_b + t];
+      double* to = target(i_[from_b + t]);
+      to[0] -= la * a0 + lb * b0, to[1] -= la * a1 + lb * b1, to[2] -= la * a2 + lb * b2;
+    }
+    ++j;
   }
 }
 
-// Lᵀ x = y over the columns [begin, end), from the last: each reads only rows below it.
+// Lᵀ x = y over the columns [begin, end), from the last: each reads only rows below it. A pair
+// ends at its second column, so going down a pair is met there first.
 void TriangularSolve::backward(int begin, int end) const {
   double* y = y_.data();
   for (int j = end - 1; j >= begin; --j) {
+    if (j > begin && pair_[j - 1]) {
+      const int from_a = p_[j - 1] + 2, from_b = p_[j] + 1, len = p_[j + 1] - from_b;
+      double a0 = y[3 * j - 3], a1 = y[3 * j - 2], a2 = y[3 * j - 1];
+      double b0 = y[3 * j], b1 = y[3 * j + 1], b2 = y[3 * j + 2];
+      for (int t = 0; t < len; ++t) {
+        const double la = value_[from_a + t], lb = value_[from_b + t];
+        const double* x = &y[3 * i_[from_b + t]];
+        a0 -= la * x[0], a1 -= la * x[1], a2 -= la * x[2];
+        b0 -= lb * x[0], b1 -= lb * x[1], b2 -= lb * x[2];
+      }
+      const double e = inv_diag_[j], c = value_[p_[j - 1] + 1], d = inv_diag_[j - 1];
+      b0 *= e, b1 *= e, b2 *= e;
+      y[3 * j] = b0, y[3 * j + 1] = b1, y[3 * j + 2] = b2;
+      y[3 * j - 3] = (a0 - c * b0) * d, y[3 * j - 2] = (a1 - c * b1) * d, y[3 * j - 1] = (a2 - c * b2) * d;
+      --j;
+      continue;
+    }
     double s0 = y[3 * j], s1 = y[3 * j + 1], s2 = y[3 * j + 2];
     for (int k = p_[j] + 1; k < p_[j + 1]; ++k) {
       const double l = value_[k];

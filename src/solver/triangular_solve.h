@@ -29,6 +29,7 @@ class TriangularSolve {
   int second() const { return second_; }
 
  private:
+  void find_pairs();
   void forward(int begin, int end, double* owed) const;
   void backward(int begin, int end) const;
 
@@ -36,6 +37,7 @@ class TriangularSolve {
   std::vector<int> p_, i_, perm_;
   std::vector<double> value_;     // off-diagonal entries (the diagonal's slots unused)
   std::vector<double> inv_diag_;  // 1/L_jj
+  std::vector<char> pair_;        // column j and j + 1 solved together (j the first)
   int separator_, second_;
   mutable std::vector<double> y_;  // P b, then the solution, three per row
   mutable std::vector<double> owed_[2];
