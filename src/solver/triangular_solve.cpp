@@ -12,15 +12,7 @@ namespace rbc::solver {
 // root. The top separator is the chain of single-child columns from the root down; the column
 // where it branches has children whose subtrees are cut into two groups of about equal entries.
 TriangularSolve::TriangularSolve(int n, const int* p, const int* i, const int* perm)
-    : n_(n),
-      p_(p, p + n + 1),
-      i_(i, i + p[n]),
-      perm_(perm, perm + n),
-      value_(p[n]),
-      inv_diag_(n),
-      separator_(n),
-      second_(n),
-      y_(3 * static_cast<std::size_t>(n)) {
+    : n_(n), p_(p), i_(i), perm_(perm), inv_diag_(n), separator_(n), second_(n), y_(3 * static_cast<std::size_t>(n)) {
   find_pairs();
   std::vector<int> children(n, 0), first(n);  // first: the lowest column of each subtree
   for (int j = 0; j < n; ++j) first[j] = j;
@@ -65,10 +57,8 @@ void TriangularSolve::find_pairs() {
 }
 
 void TriangularSolve::set_values(const double* x) {
-  for (int j = 0; j < n_; ++j) {
-    inv_diag_[j] = 1.0 / x[p_[j]];
-    for (int k = p_[j] + 1; k < p_[j + 1]; ++k) value_[k] = x[k];
-  }
+  value_ = x;
+  for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / x[p_[j]];
 }
 
 // L y = y over the columns [begin, end): what they owe rows at or past the separator goes into

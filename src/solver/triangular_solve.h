@@ -18,8 +18,9 @@ class TriangularSolve {
  public:
   /// The pattern of L (order n, compressed columns p, i, each column's rows sorted with the
   /// diagonal first, as a Cholesky factor's) and the permutation P (row k of P b is b[perm[k]]).
+  /// The arrays are the factor's own, not copied: they must outlive this object.
   TriangularSolve(int n, const int* p, const int* i, const int* perm);
-  /// L's values in the pattern's order (after each factorisation).
+  /// L's values in the pattern's order (after each factorisation; not copied either).
   void set_values(const double* x);
   /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with three columns of n (column-major); x likewise.
   void solve(const double* b, double* x) const;
@@ -34,10 +35,10 @@ class TriangularSolve {
   void backward(int begin, int end) const;
 
   int n_;
-  std::vector<int> p_, i_, perm_;
-  std::vector<double> value_;     // off-diagonal entries (the diagonal's slots unused)
-  std::vector<double> inv_diag_;  // 1/L_jj
-  std::vector<char> pair_;        // column j and j + 1 solved together (j the first)
+  const int *p_, *i_, *perm_;
+  const double* value_ = nullptr;  // L's entries (the diagonal's used only through inv_diag_)
+  std::vector<double> inv_diag_;   // 1/L_jj
+  std::vector<char> pair_;         // column j and j + 1 solved together (j the first)
   int separator_, second_;
   mutable std::vector<double> y_;  // P b, then the solution, three per row
   mutable std::vector<double> owed_[2];
