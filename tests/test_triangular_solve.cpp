@@ -98,12 +98,9 @@ TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
   EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0) << "one thread and two must agree bit for bit";
 }
 
-// A chain (a path graph in its own order): every column has one child, nothing to split.
-TEST(TriangularSolve, AChainIsSolvedSerially) {
-  const int n = 50;
-  const Eigen::MatrixXd A = grid_matrix(n, 1);
-  std::vector<int> perm(n);
-  for (int k = 0; k < n; ++k) perm[k] = n - 1 - k;
+// A matrix whose factor in this order offers no split: solved serially, and right.
+void expect_unsplit_and_right(const Eigen::MatrixXd& A, const std::vector<int>& perm) {
+  const int n = static_cast<int>(A.rows());
   const Factor f = factor_of(A, perm);
   solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
   s.set_values(f.x.data());
@@ -112,21 +109,23 @@ TEST(TriangularSolve, AChainIsSolvedSerially) {
   EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
 }
 
+// A chain (a path graph in its own order): every column has one child, nothing to split.
+TEST(TriangularSolve, AChainIsSolvedSerially) {
+  const int n = 50;
+  std::vector<int> perm(n);
+  for (int k = 0; k < n; ++k) perm[k] = n - 1 - k;
+  expect_unsplit_and_right(grid_matrix(n, 1), perm);
+}
+
 // A tree whose halves do not come in two contiguous ranges (columns of both halves interleaved):
 // the split is refused, and the solve is still right.
 TEST(TriangularSolve, RefusesASplitThatIsNotContiguous) {
-  const int w = 15, h = 7, n = w * h;
+  const int w = 15, h = 7;
   std::vector<int> perm;
   for (int y = 0; y < h; ++y)  // left and right cells alternate, then the middle column
     for (int x = 0; x < 7; ++x) perm.push_back(w * y + x), perm.push_back(w * y + 8 + x);
   for (int y = 0; y < h; ++y) perm.push_back(w * y + 7);
-  const Eigen::MatrixXd A = grid_matrix(w, h);
-  const Factor f = factor_of(A, perm);
-  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
-  s.set_values(f.x.data());
-  EXPECT_EQ(s.separator(), n);
-  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
-  EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
+  expect_unsplit_and_right(grid_matrix(w, h), perm);
 }
 
 }  // namespace

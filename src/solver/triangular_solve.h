@@ -6,10 +6,9 @@
 // own, added after both in a fixed order) and the backward solve likewise after the separator.
 // The arithmetic is the same for one thread or two, so the result is bit for bit the same.
 //
-// Against cholmod_solve2 on the same factor (rbc_bench BM_PreconditionerApply, the whole apply):
-// level 6 2.1 against 4.1 ms on two threads, 4.5 against 4.2 on one (level 5: 0.41 and 0.71
-// against 0.62 ms). Values in single precision were tried: 3.8 ms on one thread at level 6, the
-// same 2.15 on two, so they stay double and the preconditioner is the factorised matrix's.
+// Two-column supernodes are solved together. Against cholmod_solve2 on the same factor
+// (rbc_bench BM_PreconditionerApply, the whole apply, three interleaved rounds): level 6 2.32
+// against 4.06 ms on two threads, 4.02 against 4.10 ms on one (src/solver/README.md).
 #include <vector>
 
 namespace rbc::solver {
