@@ -357,6 +357,13 @@ TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
       const Eigen::MatrixXd X = f.solve(B);
       const Eigen::MatrixXd R = K.selfadjointView<Eigen::Lower>() * X - B;
       EXPECT_LT(R.norm(), 1e-12 * B.norm()) << seed;
+      // The same three columns stored row by row (the vertex preconditioner's solve, its own
+      // code for compact factors from 10 000 rows): the same solution to rounding.
+      using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+      const Rows b = B;
+      Rows x(n, 3);
+      f.solve_rows(b.data(), x.data(), n);
+      EXPECT_LT((x - X).norm(), 1e-12 * X.norm()) << seed;
     }
     EXPECT_FALSE(f.factorize(block_ring(nv, -30, 0.3)));
   }

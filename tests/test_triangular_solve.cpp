@@ -16,6 +16,7 @@
 namespace {
 
 using namespace rbc;
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // the solve's layout
 
 // The shifted Laplacian of a w × h grid (natural numbering, row by row): SPD.
 Eigen::MatrixXd grid_matrix(int w, int h) {
@@ -52,21 +53,21 @@ Factor factor_of(const Eigen::MatrixXd& A, const std::vector<int>& perm) {
   return f;
 }
 
-Eigen::MatrixXd right_hand_sides(int n) {
-  Eigen::MatrixXd b(n, 3);
+Rows right_hand_sides(int n) {
+  Rows b(n, 3);
   for (int r = 0; r < n; ++r)
     for (int c = 0; c < 3; ++c) b(r, c) = std::cos(0.37 * r + 1.3 * c);
   return b;
 }
 
-Eigen::MatrixXd solve_on(int threads, const solver::TriangularSolve& s, const Eigen::MatrixXd& b) {
+Rows solve_on(int threads, const solver::TriangularSolve& s, const Rows& b) {
 #if defined(_OPENMP)
   const int original = omp_get_max_threads();
   omp_set_num_threads(threads);
 #else
   (void)threads;
 #endif
-  Eigen::MatrixXd x(b.rows(), 3);
+  Rows x(b.rows(), 3);
   s.solve(b.data(), x.data());
 #if defined(_OPENMP)
   omp_set_num_threads(original);
@@ -92,8 +93,9 @@ TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
   s.set_values(f.x.data());
   EXPECT_EQ(s.separator(), n - h);
   EXPECT_EQ(s.second(), 49);
-  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
-  const Eigen::MatrixXd one = solve_on(1, s, b), two = solve_on(2, s, b);
+  const Rows b = right_hand_sides(n);
+  const Eigen::MatrixXd expected = A.llt().solve(b);
+  const Rows one = solve_on(1, s, b), two = solve_on(2, s, b);
   EXPECT_LT((one - expected).norm(), 1e-12 * expected.norm());
   EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0) << "one thread and two must agree bit for bit";
 }
@@ -105,7 +107,8 @@ void expect_unsplit_and_right(const Eigen::MatrixXd& A, const std::vector<int>& 
   solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
   s.set_values(f.x.data());
   EXPECT_EQ(s.separator(), n);
-  const Eigen::MatrixXd b = right_hand_sides(n), expected = A.llt().solve(b);
+  const Rows b = right_hand_sides(n);
+  const Eigen::MatrixXd expected = A.llt().solve(b);
   EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
 }
 

@@ -111,11 +111,7 @@ void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double
   out.resize(n);
   if (kind_ == PreconditionerKind::Vertex) {
     // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K, solved together.
-    const int m = n / 3;
-    using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-    xyz_ = Eigen::Map<const Rows>(v.data(), m, 3);
-    factor_.solve(xyz_, solved_);
-    Eigen::Map<Rows>(out.data(), m, 3) = solved_;
+    factor_.solve_rows(v.data(), out.data(), n / 3);
   } else {
     Eigen::Map<Eigen::VectorXd>(out.data(), n) =
         factor_.solve(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), n)));

@@ -44,7 +44,6 @@ class Preconditioner {
   Eigen::VectorXd w_;      // their weights
   Eigen::MatrixXd small_;  // I + W UᵀZ, factorised below
   Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
-  mutable Eigen::MatrixXd xyz_, solved_;  // vertex mode: the three right-hand sides and solutions
   bool ready_ = false;
 };
 

@@ -82,8 +82,8 @@ struct SparseFactor::Impl {
   bool compact = false;          // ... and factorised supernodally, so solved from S
   cholmod_factor* S = nullptr;
   std::vector<std::size_t> source;  // S's value k is L's value source[k]
-  // S's solves with three columns (the vertex preconditioner's x, y, z, and its Woodbury
-  // columns), on two threads (triangular_solve.h); other shapes go to cholmod_solve2.
+  // S's solves with three columns stored row by row (solve_rows: the vertex preconditioner's
+  // x, y, z), on two threads (triangular_solve.h); the column-major solves go to cholmod_solve2.
   std::unique_ptr<TriangularSolve> three;
 
   void make_compact_copy(cholmod_sparse& A) {
@@ -138,7 +138,6 @@ struct SparseFactor::Impl {
   }
   // x = K⁻¹ b for the columns of b (rows × cols, column-major).
   void solve(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
-    if (three && cols == 3) return three->solve(b, x);
     cholmod_dense B = view(b, rows, cols);
     cholmod_solve2(CHOLMOD_A, compact ? S : L, &B, nullptr, &X, nullptr, &Y, &E, &c);
     const double* result = static_cast<const double*>(X->x);
@@ -252,6 +251,13 @@ Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
   return x;
 }
 
+void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
+  if (impl_->three) return impl_->three->solve(b, x);
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
+  Eigen::Map<Rows>(x, rows, 3) = solve(columns);
+}
+
 const char* SparseFactor::backend() {
   return "cholmod (METIS ordering)";
 }
@@ -286,6 +292,11 @@ Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
 }
 void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
   x = impl_->ldlt.solve(b);
+}
+void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
+  Eigen::Map<Rows>(x, rows, 3) = impl_->ldlt.solve(columns);
 }
 const char* SparseFactor::backend() {
   return "eigen simplicial LDLT";

@@ -29,6 +29,9 @@ class SparseFactor {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
   /// The same into x (resized only when its shape differs: no allocation in a loop).
   void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
+  /// x = K⁻¹ b for three right-hand sides stored row by row (b[3i + c]: the vertex
+  /// preconditioner's x, y, z of vertex i together), K's order rows; x likewise.
+  void solve_rows(const double* b, double* x, Eigen::Index rows) const;
   /// "cholmod (METIS ordering)" or "eigen simplicial LDLT".
   static const char* backend();
 

@@ -129,7 +129,7 @@ void TriangularSolve::solve(const double* b, double* x) const {
   const int n = n_;
   double* y = y_.data();
   for (int k = 0; k < n; ++k)
-    for (int c = 0; c < 3; ++c) y[3 * k + c] = b[perm_[k] + c * n];
+    for (int c = 0; c < 3; ++c) y[3 * k + c] = b[3 * perm_[k] + c];
   const bool split = separator_ < n;
   if (split) {
     const bool on = parallel::free_threads() > 1;
@@ -150,7 +150,7 @@ void TriangularSolve::solve(const double* b, double* x) const {
     backward(0, n);
   }
   for (int k = 0; k < n; ++k)
-    for (int c = 0; c < 3; ++c) x[perm_[k] + c * n] = y[3 * k + c];
+    for (int c = 0; c < 3; ++c) x[3 * perm_[k] + c] = y[3 * k + c];
 }
 
 }  // namespace rbc::solver

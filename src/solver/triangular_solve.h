@@ -21,7 +21,8 @@ class TriangularSolve {
   TriangularSolve(int n, const int* p, const int* i, const int* perm);
   /// L's values in the pattern's order (after each factorisation; not copied either).
   void set_values(const double* x);
-  /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with three columns of n (column-major); x likewise.
+  /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with three columns of n stored row by row (b[3r + c], a vertex's
+  /// x, y, z together); x likewise.
   void solve(const double* b, double* x) const;
   /// The first column of the top separator (n when the tree does not split) and of the second
   /// subtree: columns [0, second) and [second, separator) are the two subtrees.
