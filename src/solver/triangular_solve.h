@@ -6,9 +6,10 @@
 // own, added after both in a fixed order) and the backward solve likewise after the separator.
 // The arithmetic is the same for one thread or two, so the result is bit for bit the same.
 //
-// Two-column supernodes are solved together. Against cholmod_solve2 on the same factor
-// (rbc_bench BM_PreconditionerApply, the whole apply, three interleaved rounds): level 6 2.32
-// against 4.06 ms on two threads, 4.02 against 4.10 ms on one (src/solver/README.md).
+// Two-column supernodes are solved together, and the right-hand sides come row by row, as the
+// preconditioner holds them. The whole apply at level 6 (rbc_bench BM_PreconditionerApply):
+// 1.76 ms on two threads and 3.6 ms on one, against 4.1 ms with cholmod_solve2 on either
+// (src/solver/README.md).
 #include <vector>
 
 namespace rbc::solver {
