@@ -15,6 +15,17 @@
 #endif
 
 namespace rbc::solver {
+namespace {
+
+// solve_rows where no solve of our own takes the rows as they are (a simplicial factor, or
+// Eigen's): the three right-hand sides become columns, and the solutions rows again.
+void solve_rows_as_columns(const SparseFactor& f, const double* b, double* x, Eigen::Index rows) {
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
+  Eigen::Map<Rows>(x, rows, 3) = f.solve(columns);
+}
+
+}  // namespace
 
 #ifdef RBC_HAVE_CHOLMOD
 namespace {
@@ -253,9 +264,7 @@ Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
 
 void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
   if (impl_->three) return impl_->three->solve(b, x);
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
-  Eigen::Map<Rows>(x, rows, 3) = solve(columns);
+  solve_rows_as_columns(*this, b, x, rows);
 }
 
 const char* SparseFactor::backend() {
@@ -294,9 +303,7 @@ void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
   x = impl_->ldlt.solve(b);
 }
 void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
-  Eigen::Map<Rows>(x, rows, 3) = impl_->ldlt.solve(columns);
+  solve_rows_as_columns(*this, b, x, rows);
 }
 const char* SparseFactor::backend() {
   return "eigen simplicial LDLT";
