@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include "energy/gradient_check.h"
 #include "energy/measures.h"
@@ -273,6 +274,57 @@ TEST(VertexPreconditioner, KeepsEachBlocksTraceOnTheOneRingAndMovesTheRestToTheD
   for (int a = 0; a < nv; ++a)
     for (int b = 0; b <= a; ++b)
       EXPECT_NEAR(got[a * nv + b], want[a * nv + b], 1e-12 * std::abs(want[a * nv + a])) << a << "," << b;
+}
+
+// A receiver of three parts: each records the outer products it is given. Every element term
+// gives each part a contiguous third of its elements, in order, so the parts' records, one after
+// the other within each term, are the calls a one-part receiver gets.
+class RecordingSink final : public energy::BlockSink {
+ public:
+  explicit RecordingSink(int parts) : parts_(parts < 1 ? 1 : parts) {
+    if (parts > 1)
+      for (int p = 0; p < parts; ++p) part_.emplace_back(std::make_unique<RecordingSink>(0));
+  }
+  void add(int, int, const double*) override { ++blocks; }
+  void add_outer(const int* vertex, const double* g, int count, double w) override {
+    std::vector<double> call(vertex, vertex + count);
+    call.insert(call.end(), g, g + 3 * count);
+    call.push_back(w);
+    calls.push_back(std::move(call));
+  }
+  int parts() const override { return parts_; }
+  BlockSink& part(int p) override { return parts_ == 1 ? *this : *part_[p]; }
+  std::vector<std::vector<double>> calls;
+  int blocks = 0;
+  std::vector<std::unique_ptr<RecordingSink>> part_;
+
+ private:
+  int parts_;
+};
+
+TEST(GaussNewton, EachPartOfAReceiverTakesItsOwnRangeOfEveryTermsElements) {
+  const test::PerturbedSfs m(2, 0.02, 3);
+  const energy::ModelParams params = at_rest(test::all_terms(energy::TermForm::Nonlinear), m.sfs.mesh, m.x);
+  auto record = [&](RecordingSink& sink, unsigned mask) {
+    energy::Model model(m.sfs.mesh, m.x, params, true);
+    model.gauss_newton(m.x, sink, mask);
+  };
+  const std::size_t terms = energy::Model(m.sfs.mesh, m.x, params, true).terms().size();
+  int terms_checked = 0;
+  for (unsigned term = 0; term < terms; ++term) {
+    RecordingSink whole(1), split(3);
+    record(whole, 1u << term), record(split, 1u << term);
+    if (whole.calls.empty()) continue;  // a global term: its part is the rank-one, not blocks
+    std::vector<std::vector<double>> joined;
+    for (const auto& p : split.part_) {
+      EXPECT_FALSE(p->calls.empty()) << "term " << term;
+      joined.insert(joined.end(), p->calls.begin(), p->calls.end());
+    }
+    EXPECT_EQ(joined, whole.calls) << "term " << term;
+    EXPECT_EQ(split.calls.size(), 0u) << "term " << term;
+    ++terms_checked;
+  }
+  EXPECT_EQ(terms_checked, 3);  // springs, bending, triangles
 }
 
 // By hand: a block given twice is summed, a vertex without blocks keeps the shift alone, and only

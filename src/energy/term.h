@@ -46,6 +46,13 @@ class BlockSink {
         add(vertex[a], vertex[b], block);
       }
   }
+  /// A receiver may keep its sums in independent parts, each filled by its own range of
+  /// elements, possibly on its own thread: part p takes the p-th of parts() contiguous ranges of
+  /// every element term (term_templates.h), and the receiver adds the parts in their order. The
+  /// number of parts is the receiver's, not the thread count's, so the sums are the same on any
+  /// number of threads. One part (the default) is the serial loop, into this receiver.
+  virtual int parts() const { return 1; }
+  virtual BlockSink& part(int) { return *this; }
 };
 
 /// How close the elements of a term come to their limits: max of δ/δU (δ > 0) or δ/δL (δ < 0).

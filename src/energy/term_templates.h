@@ -95,10 +95,18 @@ class ElementTermOf final : public Term {
 
  private:
   // One law dispatch for all elements, as in run(): inlined, the law's value U, which no block
-  // needs, is not computed.
+  // needs, is not computed. Each of the receiver's parts takes its own range of elements.
   template <class L>
-  void blocks(const L& law, const Geometry& g, BlockSink& out) const {
-    for (int e = 0; e < measure_.count(); ++e) {
+  void blocks(const L& law, const Geometry& g, BlockSink& sink) const {
+    const int n = measure_.count(), parts = sink.parts();
+    parallel::for_each(parts, parts > 1 && g.parallel(), [&](int p) {
+      blocks(law, g, static_cast<int>(static_cast<long>(n) * p / parts),
+             static_cast<int>(static_cast<long>(n) * (p + 1) / parts), sink.part(p));
+    });
+  }
+  template <class L>
+  void blocks(const L& law, const Geometry& g, int begin, int end, BlockSink& out) const {
+    for (int e = begin; e < end; ++e) {
       const LawValue v = law(measure_.delta(g, e));
       // A measure that states its own curvature (springs) adds U′∇²δ where that is positive
       // semi-definite (U′ > 0): under tension it is what holds the surface transversally.

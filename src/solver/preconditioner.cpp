@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "util/parallel.h"
+
 namespace rbc::solver {
 namespace {
 
@@ -13,7 +15,10 @@ namespace {
 // Gauss–Newton matrix and stays positive definite.
 class VertexSink final : public energy::BlockSink {
  public:
-  explicit VertexSink(Eigen::SparseMatrix<double>& K) : K_(K) {}
+  // Sums into `values`, in the pattern of K; a second sink, if given, is the part for the
+  // second half of every term's elements (BlockSink::parts).
+  VertexSink(const Eigen::SparseMatrix<double>& K, double* values, VertexSink* second = nullptr)
+      : outer_(K.outerIndexPtr()), rows_(K.innerIndexPtr()), values_(values), second_(second) {}
   void add(int a, int b, const double* m) override { add_trace(a, b, (m[0] + m[4] + m[8]) / 3.0); }
   // The trace of w g_a g_bᵀ is w g_a·g_b: three products per pair, and no block formed.
   void add_outer(const int* vertex, const double* g, int count, double w) override {
@@ -25,6 +30,8 @@ class VertexSink final : public energy::BlockSink {
         add_trace(vertex[a], vertex[b], w * (ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2]) / 3.0);
       }
   }
+  int parts() const override { return second_ ? 2 : 1; }
+  BlockSink& part(int p) override { return p == 0 ? *this : *second_; }
 
  private:
   void add_trace(int a, int b, double v) {
@@ -37,12 +44,14 @@ class VertexSink final : public energy::BlockSink {
   }
   // Column b holds rows ≥ b, sorted.
   double* find(int a, int b) {
-    const int* rows = K_.innerIndexPtr();
-    const int begin = K_.outerIndexPtr()[b], end = K_.outerIndexPtr()[b + 1];
-    const int* k = std::lower_bound(rows + begin, rows + end, a);
-    return k != rows + end && *k == a ? &K_.valuePtr()[k - rows] : nullptr;
+    const int *begin = rows_ + outer_[b], *end = rows_ + outer_[b + 1];
+    const int* k = std::lower_bound(begin, end, a);
+    return k != end && *k == a ? values_ + (k - rows_) : nullptr;
   }
-  Eigen::SparseMatrix<double>& K_;
+  const int* outer_;
+  const int* rows_;
+  double* values_;
+  VertexSink* second_;
 };
 
 Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
@@ -65,7 +74,12 @@ Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKin
       blocks_(kind == PreconditionerKind::Full ? problem.mesh().num_vertices() : 0),
       factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Compact,
               kind == PreconditionerKind::Full ? 3 : 1) {
-  if (kind_ == PreconditionerKind::Vertex) K_ = vertex_pattern(problem.mesh());
+  if (kind_ == PreconditionerKind::Vertex) {
+    K_ = vertex_pattern(problem.mesh());
+    // Where the mesh's loops run on threads, the blocks are summed in two parts, one per half of
+    // each term's elements (a rebuild at 40 962 vertices spent 25 of its ~100 ms in them, serially).
+    if (problem.mesh().num_vertices() >= parallel::kThresholdVertices) second_half_.resize(K_.nonZeros());
+  }
   // The pairs the blocks fill: the vertices, the edges and each hinge's two wing vertices (the
   // vertex bending's 2-ring has more; the entries then grow).
   if (kind_ == PreconditionerKind::Full)
@@ -76,9 +90,13 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
   const int n = problem_.dimension();
   energy::Model::RankOnes gn;
   if (kind_ == PreconditionerKind::Vertex) {
-    std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
-    VertexSink sink(K_);
+    double* values = K_.valuePtr();
+    std::fill(values, values + K_.nonZeros(), 0.0);
+    std::fill(second_half_.begin(), second_half_.end(), 0.0);
+    VertexSink second(K_, second_half_.data());
+    VertexSink sink(K_, values, second_half_.empty() ? nullptr : &second);
     gn = problem_.gauss_newton(x, sink);
+    for (std::size_t k = 0; k < second_half_.size(); ++k) values[k] += second_half_[k];
     K_.diagonal().array() += sigma_;
   } else {
     gn = problem_.gauss_newton(x, blocks_);

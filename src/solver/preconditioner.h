@@ -37,8 +37,9 @@ class Preconditioner {
   Problem& problem_;
   double sigma_;
   PreconditionerKind kind_;
-  BlockAssembly blocks_;           // full: the Gauss–Newton blocks, gathered before compression
-  Eigen::SparseMatrix<double> K_;  // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
+  BlockAssembly blocks_;             // full: the Gauss–Newton blocks, gathered before compression
+  Eigen::SparseMatrix<double> K_;    // lower triangle of B = GN + σI (vertex mode: pattern fixed at construction)
+  std::vector<double> second_half_;  // vertex mode, large meshes: the blocks' second part (rebuild)
   SparseFactor factor_;
   Eigen::MatrixXd U_, Z_;  // global gradients u_k and B⁻¹u_k (columns)
   Eigen::VectorXd w_;      // their weights
