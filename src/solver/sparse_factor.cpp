@@ -8,6 +8,7 @@
 #include <cholmod.h>
 
 #include "solver/cholmod_allocator.h"
+#include "solver/factor_pattern.h"
 #include "solver/triangular_solve.h"
 #endif
 #if defined(_OPENMP)
@@ -84,51 +85,57 @@ cholmod_dense view(const double* x, Eigen::Index rows, Eigen::Index cols) {
 struct SparseFactor::Impl {
   cholmod_common c;
   cholmod_factor* L = nullptr;
-  // Storage::Compact: the solves' simplicial copy of L, without the zeros that relaxed
-  // amalgamation pads the supernodes with (L keeps its supernodal form for the next
-  // factorisation). Its pattern is made once; later factorisations only gather its values from
-  // L's blocks, at `source` (no allocation, no page faults: the level-4 run took 25 % longer
-  // when the copy was made afresh each time).
+  // Storage::Compact: the solves' copy of L without the zeros that relaxed amalgamation pads the
+  // supernodes with (L keeps its supernodal form for the next factorisation). Its pattern is L's
+  // true one, found once by a symbolic factorisation (factor_pattern.h: 12 ms at 40 962 vertices,
+  // where copying the factor, converting it to simplicial and pruning the copy with
+  // cholmod_resymbol took 150 ms); later factorisations only gather its values from L's blocks, at
+  // `source` (no allocation, no page faults: the level-4 run took 25 % longer when the copy was
+  // made afresh each time).
   bool compact_storage = false;  // asked for Storage::Compact
-  bool compact = false;          // ... and factorised supernodally, so solved from S
-  cholmod_factor* S = nullptr;
-  std::vector<std::size_t> source;  // S's value k is L's value source[k]
-  // S's solves with three columns stored row by row (solve_rows: the vertex preconditioner's
-  // x, y, z), on two threads (triangular_solve.h); the column-major solves go to cholmod_solve2.
+  bool compact = false;          // ... and factorised supernodally, so solved from the copy
+  FactorPattern pattern;
+  std::vector<double> values;       // the copy's, in pattern's order
+  std::vector<std::size_t> source;  // the copy's value k is L's value source[k]
+  // The copy's solves with three columns stored row by row (solve_rows: the vertex
+  // preconditioner's x, y, z), on two threads (triangular_solve.h); the column-major solves go to
+  // cholmod_solve2 with L.
   std::unique_ptr<TriangularSolve> three;
 
-  void make_compact_copy(cholmod_sparse& A) {
-    S = cholmod_copy_factor(L, &c);
-    cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, S, &c);
-    cholmod_resymbol(&A, nullptr, 0, 1, S, &c);
-    if (c.status != CHOLMOD_OK) {
-      cholmod_free_factor(&S, &c);
-      return;
-    }
-    // Where each entry of S sits in L's blocks: column j of supernode s is the block's column
-    // j − super[s], whose rows are s's (sorted) row list, of which S keeps a sorted subset.
+  // False if some entry of the pattern is not in L's blocks (it always is: a supernode's rows
+  // are the union of its columns').
+  bool make_compact_copy(const cholmod_sparse& A) {
+    pattern = factor_pattern(static_cast<int>(A.ncol), static_cast<const int*>(A.p), static_cast<const int*>(A.i),
+                             static_cast<const int*>(L->Perm));
+    // Where each entry of the copy sits in L's blocks: column j of supernode s is the block's
+    // column j − super[s], whose rows are s's (sorted) row list, of which the copy keeps a sorted
+    // subset.
     const auto* super = static_cast<const int*>(L->super);
     const auto* pi = static_cast<const int*>(L->pi);
     const auto* px = static_cast<const int*>(L->px);
     const auto* rows = static_cast<const int*>(L->s);
-    const auto* sp = static_cast<const int*>(S->p);
-    const auto* si = static_cast<const int*>(S->i);
+    const std::vector<int>&sp = pattern.p, &si = pattern.i;
     source.resize(static_cast<std::size_t>(sp[L->n]));
     for (std::size_t s = 0; s < L->nsuper; ++s) {
       const int nrow = pi[s + 1] - pi[s];
       for (int j = super[s]; j < super[s + 1]; ++j) {
         int r = j - super[s];  // the diagonal's place in the row list
         for (int k = sp[j]; k < sp[j + 1]; ++k) {
-          while (rows[pi[s] + r] != si[k]) ++r;
+          while (r < nrow && rows[pi[s] + r] != si[k]) ++r;
+          if (r == nrow) return false;
           source[k] = static_cast<std::size_t>(px[s]) + static_cast<std::size_t>(j - super[s]) * nrow + r;
         }
       }
     }
+    values.resize(source.size());
+    three = std::make_unique<TriangularSolve>(static_cast<int>(L->n), sp.data(), si.data(),
+                                              static_cast<const int*>(L->Perm));
+    return true;
   }
   void gather_compact_values() {
     const auto* from = static_cast<const double*>(L->x);
-    auto* to = static_cast<double*>(S->x);
-    for (std::size_t k = 0; k < source.size(); ++k) to[k] = from[source[k]];
+    for (std::size_t k = 0; k < source.size(); ++k) values[k] = from[source[k]];
+    three->set_values(values.data());
   }
   // cholmod_solve2's solution and workspace, kept from one solve to the next: cholmod_solve
   // allocates them afresh each time, and at 40 962 vertices the fresh pages of those 3 MB were most
@@ -143,14 +150,13 @@ struct SparseFactor::Impl {
   ~Impl() {
     for (cholmod_dense** d : {&X, &Y, &E})
       if (*d) cholmod_free_dense(d, &c);
-    for (cholmod_factor** f : {&L, &S})
-      if (*f) cholmod_free_factor(f, &c);
+    if (L) cholmod_free_factor(&L, &c);
     cholmod_finish(&c);
   }
   // x = K⁻¹ b for the columns of b (rows × cols, column-major).
   void solve(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
     cholmod_dense B = view(b, rows, cols);
-    cholmod_solve2(CHOLMOD_A, compact ? S : L, &B, nullptr, &X, nullptr, &Y, &E, &c);
+    cholmod_solve2(CHOLMOD_A, L, &B, nullptr, &X, nullptr, &Y, &E, &c);
     const double* result = static_cast<const double*>(X->x);
     std::copy(result, result + rows * cols, x);
   }
@@ -230,18 +236,9 @@ bool SparseFactor::factorize(const Eigen::SparseMatrix<double>& K) {
     for (std::size_t j = 0; j < L.n; ++j)
       if (!(x[p[j]] > 0)) return false;
   }
-  if (impl_->compact) {
-    if (impl_->S) {
-      impl_->gather_compact_values();
-    } else {
-      impl_->make_compact_copy(A);
-      if (!impl_->S) return false;
-      const cholmod_factor& S = *impl_->S;
-      impl_->three = std::make_unique<TriangularSolve>(static_cast<int>(S.n), static_cast<const int*>(S.p),
-                                                       static_cast<const int*>(S.i), static_cast<const int*>(S.Perm));
-    }
-    impl_->three->set_values(static_cast<const double*>(impl_->S->x));
-  }
+  // Without the copy (never seen), the solves take L itself, padding and all.
+  if (impl_->compact && !impl_->three && !impl_->make_compact_copy(A)) impl_->compact = false;
+  if (impl_->compact) impl_->gather_compact_values();
   return true;
 }
 
