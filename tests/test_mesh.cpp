@@ -24,6 +24,32 @@ TEST(Icosphere, CountsAndEulerCharacteristicAtLevels1To6) {
   }
 }
 
+// The one-pass edge sums of a history row are the separate passes' sums bit for bit (each is
+// summed in the same order), on a surface with hinges of both signs, with and without the DIAD
+// smoothing; the curvature sum is checked against its own loop.
+TEST(Geometry, EdgeSumsAreTheSeparatePassesBitForBit) {
+  const auto s = mesh::stress_free_spheroid(3, 140, 0.94);
+  std::vector<double> x = s.x;
+  for (std::size_t i = 0; i < x.size(); i += 3) x[i + 2] *= std::cos(0.8 * x[i]);  // dents: θ < 0 somewhere
+  geometry::Geometry g(s.mesh);
+  g.update(x, geometry::kAngles | geometry::kVolume);
+  int negative = 0;
+  double m = 0;
+  for (int j = 0; j < s.mesh.num_edges(); ++j) {
+    negative += g.angle(j) < 0;
+    m += g.angle(j) * g.length(j) * g.inverse_edge_area(j);
+  }
+  ASSERT_GT(negative, 0);
+  for (double eps : {0.0, 1e-3}) {
+    const geometry::Geometry::EdgeSums sums = g.edge_sums(0.002, eps);
+    EXPECT_EQ(sums.delta_a, g.delta_a(0.002));
+    EXPECT_EQ(sums.delta_a_prime, g.delta_a_prime(0.002, eps)) << eps;
+    EXPECT_EQ(sums.curvature, m);
+    EXPECT_EQ(sums.length / s.mesh.num_edges(), g.mean_length());
+  }
+  EXPECT_NE(g.edge_sums(0.002, 0).delta_a_prime, g.edge_sums(0.002, 1e-3).delta_a_prime);
+}
+
 TEST(StressFreeSpheroid, Level4MatchesModelSection2) {
   const auto sp = mesh::oblate_spheroid(140, 0.94);
   EXPECT_NEAR(sp.a, 3.822692, 2e-6);

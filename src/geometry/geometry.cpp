@@ -167,6 +167,17 @@ double Geometry::delta_a_prime(double D0, double eps) const {
   return D0 * s;
 }
 
+Geometry::EdgeSums Geometry::edge_sums(double D0, double eps) const {
+  double a = 0, a_prime = 0, m = 0, l = 0;
+  for (int j = 0; j < mesh_.num_edges(); ++j) {
+    a += len_[j] * theta_[j];
+    a_prime += len_[j] * smooth_abs(theta_[j], eps);
+    m += theta_[j] * len_[j] * inv_edge_area_[j];
+    l += len_[j];
+  }
+  return {D0 * a, D0 * a_prime, m, l};
+}
+
 void Geometry::length_gradient(int j, double out[6]) const {
   const double* e = &unit_[3 * j];
   for (int k = 0; k < 3; ++k) out[k] = -e[k], out[3 + k] = e[k];

@@ -60,6 +60,13 @@ class Geometry {
   /// ΔA = D0 Σ l θ (DDAD) and ΔA′ = D0 Σ l |θ|_ϵ (DIAD, |θ|_ϵ = √(θ²+ϵ²) − ϵ; ϵ = 0: |θ|).
   double delta_a(double D0) const;
   double delta_a_prime(double D0, double eps) const;
+  /// ΔA and ΔA′ as above, Σ_j m_j (m_j = θ_j l_j / a_j^s) and Σ_j l_j in one pass, each sum in the
+  /// order of its own pass: what a history row takes at every iteration (solver/monitor.cpp),
+  /// where the four passes cost 0.1 s of a level-6 solve.
+  struct EdgeSums {
+    double delta_a, delta_a_prime, curvature, length;
+  };
+  EdgeSums edge_sums(double D0, double eps) const;
 
   /// grad += Σ adj · ∂(primitive)/∂x. Requires the quantities the adjoint touches to be current.
   /// Runs on several threads when the geometry does (scatter_plan.h), bit for bit the serial sum.

@@ -60,13 +60,12 @@ HistoryRow Monitor::row(long iteration, double time, const std::vector<double>& 
   r.area = geom_now.total_area();
   r.volume = geom_now.volume();
   const auto& p = problem_.params();
-  r.delta_a = geom_now.delta_a(p.D0);
-  r.delta_a_prime = geom_now.delta_a_prime(p.D0, p.diad_smoothing);
+  const geometry::Geometry::EdgeSums sums = geom_now.edge_sums(p.D0, p.diad_smoothing);
   const int ne = problem_.mesh().num_edges();
-  for (int j = 0; j < ne; ++j)
-    r.mean_curvature += geom_now.angle(j) * geom_now.length(j) * geom_now.inverse_edge_area(j);
-  r.mean_curvature /= ne;
-  r.mean_length = geom_now.mean_length();
+  r.delta_a = sums.delta_a;
+  r.delta_a_prime = sums.delta_a_prime;
+  r.mean_curvature = sums.curvature / ne;
+  r.mean_length = sums.length / ne;
   r.mean_area = r.area / problem_.mesh().num_faces();
   r.asphericity = analysis::asphericity(x);
   return r;
