@@ -416,6 +416,15 @@ TEST(SparseFactor, LargeFactorsOnMappedMemorySolveToRounding) {
       Rows x(n, 3);
       f.solve_rows(b.data(), x.data(), n);
       EXPECT_LT((x - X).norm(), 1e-12 * X.norm()) << seed;
+      // Two vectors side by side (width 6, as the Woodbury columns are solved): each one's bits.
+      Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> b2(n, 6), x2(n, 6);
+      b2 << b, 2 * b;
+      Rows x_twice(n, 3);
+      const Rows twice = 2 * b;
+      f.solve_rows(twice.data(), x_twice.data(), n);
+      f.solve_rows(b2.data(), x2.data(), n, 6);
+      EXPECT_EQ(Rows(x2.leftCols(3)), x) << seed;
+      EXPECT_EQ(Rows(x2.rightCols(3)), x_twice) << seed;
     }
     EXPECT_FALSE(f.factorize(block_ring(nv, -30, 0.3)));
   }

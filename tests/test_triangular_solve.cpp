@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "solver/triangular_solve.h"
@@ -98,6 +100,58 @@ TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
   const Rows one = solve_on(1, s, b), two = solve_on(2, s, b);
   EXPECT_LT((one - expected).norm(), 1e-12 * expected.norm());
   EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0) << "one thread and two must agree bit for bit";
+}
+
+// Four vectors side by side in each row (width 12), and two and three (widths 6, 9): every
+// vector's solution is the bits of its own width-3 solve, on one thread and on two. A width the
+// solve does not have is refused by name.
+TEST(TriangularSolve, SeveralVectorsSideBySideGiveEachOnesOwnBits) {
+  const int w = 15, h = 7, n = w * h;
+  std::vector<int> perm;
+  for (int part : {0, 1, 2})
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if ((part == 0 && x < 7) || (part == 1 && x > 7) || (part == 2 && x == 7)) perm.push_back(w * y + x);
+  const Factor f = factor_of(grid_matrix(w, h), perm);
+  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
+  s.set_values(f.x.data());
+  ASSERT_LT(s.separator(), n);  // the split path, as the preconditioner's large factors take
+  std::vector<Rows> single;
+  for (int v = 0; v < 4; ++v) {
+    Rows b(n, 3);
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < 3; ++c) b(r, c) = std::cos(0.37 * r + 1.3 * c + 0.7 * v) + v;
+    single.push_back(b);
+  }
+  std::vector<Rows> solved;
+  for (const Rows& b : single) solved.push_back(solve_on(1, s, b));
+  for (int vectors : {2, 3, 4})
+    for (int threads : {1, 2}) {
+      const int width = 3 * vectors;
+      std::vector<double> b(static_cast<std::size_t>(n) * width), x(b.size());
+      for (int r = 0; r < n; ++r)
+        for (int v = 0; v < vectors; ++v)
+          for (int c = 0; c < 3; ++c) b[width * r + 3 * v + c] = single[v](r, c);
+#if defined(_OPENMP)
+      const int original = omp_get_max_threads();
+      omp_set_num_threads(threads);
+#endif
+      s.solve(b.data(), x.data(), width);
+#if defined(_OPENMP)
+      omp_set_num_threads(original);
+#endif
+      for (int r = 0; r < n; ++r)
+        for (int v = 0; v < vectors; ++v)
+          for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(x[width * r + 3 * v + c], solved[v](r, c)) << width << " wide, " << threads << " threads";
+    }
+  std::vector<double> b(4 * static_cast<std::size_t>(n)), x(b.size());
+  try {
+    s.solve(b.data(), x.data(), 4);
+    ADD_FAILURE() << "width 4 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("width 4"), std::string::npos) << e.what();
+  }
 }
 
 // A matrix whose factor in this order offers no split: solved serially, and right.

@@ -19,11 +19,16 @@ namespace rbc::solver {
 namespace {
 
 // solve_rows where no solve of our own takes the rows as they are (a simplicial factor, or
-// Eigen's): the three right-hand sides become columns, and the solutions rows again.
-void solve_rows_as_columns(const SparseFactor& f, const double* b, double* x, Eigen::Index rows) {
+// Eigen's): each three right-hand sides become columns, and the solutions rows again. Three at a
+// time, as for one vector: CHOLMOD's solves take their columns in groups whose kernels differ, so
+// this keeps the bits of a solve with several vectors those of one vector at a time.
+void solve_rows_as_columns(const SparseFactor& f, const double* b, double* x, Eigen::Index rows, int width) {
   using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  const Eigen::MatrixXd columns = Eigen::Map<const Rows>(b, rows, 3);
-  Eigen::Map<Rows>(x, rows, 3) = f.solve(columns);
+  const Eigen::OuterStride<> stride(width);
+  for (int first = 0; first < width; first += 3) {
+    const Eigen::MatrixXd columns = Eigen::Map<const Rows, 0, Eigen::OuterStride<>>(b + first, rows, 3, stride);
+    Eigen::Map<Rows, 0, Eigen::OuterStride<>>(x + first, rows, 3, stride) = f.solve(columns);
+  }
 }
 
 }  // namespace
@@ -259,9 +264,9 @@ Eigen::VectorXd SparseFactor::solve(const Eigen::VectorXd& b) const {
   return x;
 }
 
-void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
-  if (impl_->three) return impl_->three->solve(b, x);
-  solve_rows_as_columns(*this, b, x, rows);
+void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows, int width) const {
+  if (impl_->three) return impl_->three->solve(b, x, width);
+  solve_rows_as_columns(*this, b, x, rows, width);
 }
 
 const char* SparseFactor::backend() {
@@ -299,8 +304,8 @@ Eigen::MatrixXd SparseFactor::solve(const Eigen::MatrixXd& b) const {
 void SparseFactor::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
   x = impl_->ldlt.solve(b);
 }
-void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows) const {
-  solve_rows_as_columns(*this, b, x, rows);
+void SparseFactor::solve_rows(const double* b, double* x, Eigen::Index rows, int width) const {
+  solve_rows_as_columns(*this, b, x, rows, width);
 }
 const char* SparseFactor::backend() {
   return "eigen simplicial LDLT";

@@ -29,9 +29,10 @@ class SparseFactor {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
   /// The same into x (resized only when its shape differs: no allocation in a loop).
   void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
-  /// x = K⁻¹ b for three right-hand sides stored row by row (b[3i + c]: the vertex
-  /// preconditioner's x, y, z of vertex i together), K's order rows; x likewise.
-  void solve_rows(const double* b, double* x, Eigen::Index rows) const;
+  /// x = K⁻¹ b for `width` right-hand sides stored row by row (b[width·i + c]: the vertex
+  /// preconditioner's x, y, z of vertex i together, for one vector or up to four), K's order
+  /// rows; x likewise. Width 3, 6, 9 or 12.
+  void solve_rows(const double* b, double* x, Eigen::Index rows, int width = 3) const;
   /// "cholmod (METIS ordering)" or "eigen simplicial LDLT".
   static const char* backend();
 

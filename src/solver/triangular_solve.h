@@ -22,9 +22,11 @@ class TriangularSolve {
   TriangularSolve(int n, const int* p, const int* i, const int* perm);
   /// L's values in the pattern's order (after each factorisation; not copied either).
   void set_values(const double* x);
-  /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with three columns of n stored row by row (b[3r + c], a vertex's
-  /// x, y, z together); x likewise.
-  void solve(const double* b, double* x) const;
+  /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with `width` columns of n stored row by row (b[width·r + c]: a
+  /// vertex's x, y, z together, for one vector or for up to four side by side); x likewise.
+  /// Widths 3, 6, 9 and 12; each column's result is the same bits whatever the width, and the
+  /// factor is read once for all of them.
+  void solve(const double* b, double* x, int width = 3) const;
   /// The first column of the top separator (n when the tree does not split) and of the second
   /// subtree: columns [0, second) and [second, separator) are the two subtrees.
   int separator() const { return separator_; }
@@ -32,7 +34,11 @@ class TriangularSolve {
 
  private:
   void find_pairs();
+  template <int W>
+  void solve_width(const double* b, double* x) const;
+  template <int W>
   void forward(int begin, int end, double* owed) const;
+  template <int W>
   void backward(int begin, int end) const;
 
   int n_;
@@ -41,7 +47,7 @@ class TriangularSolve {
   std::vector<double> inv_diag_;   // 1/L_jj
   std::vector<char> pair_;         // column j and j + 1 solved together (j the first)
   int separator_, second_;
-  mutable std::vector<double> y_;  // P b, then the solution, three per row
+  mutable std::vector<double> y_;  // P b, then the solution, `width` per row
   mutable std::vector<double> owed_[2];
 };
 
