@@ -12,6 +12,7 @@
 #include "geometry/point_triangle.h"
 #include "geometry/segment_segment.h"
 #include "mesh/cgal_tools.h"
+#include "solver/problem.h"
 #include "solver/solver.h"
 #include "support_dense_sink.h"
 #include "support_meshes.h"
@@ -225,6 +226,11 @@ TEST(Contact, PairsEnergyAndGaussNewtonAgreeWithBruteForce) {
   geometry::Geometry at(m);
   at.update(f.x, geometry::kCoordinates);
   EXPECT_NEAR(term.step_bound(at), 0.45 * nearest, 1e-15);
+  // The solvers' longest step along d: the bound over d's largest vertex displacement.
+  std::vector<double> d(f.x.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = std::sin(0.3 * static_cast<double>(i));
+  solver::Problem problem(model, f.x);
+  EXPECT_NEAR(problem.longest_step(f.x, d), 0.45 * nearest / solver::largest_displacement(d), 1e-13);
   test::DenseSink sink(n);
   model.gauss_newton(f.x, sink);
   double scale = 0, worst = 0;
@@ -282,4 +288,16 @@ TEST(Contact, SqueezedSheetsDoNotPassThroughEachOther) {
   const auto& term = dynamic_cast<const energy::Contact&>(*model.terms().back());  // in Property order
   EXPECT_GT(term.pairs_in_range(model.geometry()), 10);                            // the sheets were pushed into range
   EXPECT_GT(term.step_bound(model.geometry()), 0);
+}
+
+// Without self-avoidance no term bounds a step: the longest step is +inf, and the model does not
+// even bring its geometry to the point asked about.
+TEST(Contact, WithoutItNoStepIsBoundedAndTheGeometryIsNotTouched) {
+  const test::PerturbedSfs m(2, 0.01);
+  energy::Model model(m.sfs.mesh, m.sfs.x, test::all_terms(energy::TermForm::Nonlinear), true);
+  solver::Problem problem(model, m.x);
+  std::vector<double> y = m.x, d(m.x.size(), 1.0);
+  y[0] += 0.1;
+  EXPECT_EQ(problem.longest_step(y, d), INFINITY);
+  EXPECT_FALSE(model.geometry().current_at(y, geometry::kCoordinates));
 }

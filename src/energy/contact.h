@@ -34,6 +34,7 @@ class Contact final : public Term {
   /// A barrier alone does not stop a pushed sheet: steps jumped it (S III, 20 crossings); with
   /// vertex–face pairs alone, edges went through each other (3–55 crossings on the S IV map).
   double step_bound(const Geometry& g) const override;
+  bool bounds_steps() const override { return true; }
   /// Pairs closer than δ at the geometry's coordinates.
   int pairs_in_range(const Geometry& g) const;
 

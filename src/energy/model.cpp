@@ -90,6 +90,9 @@ void Model::curvature(std::span<const double> x, BlockSink& local, unsigned mask
 }
 
 double Model::step_bound(std::span<const double> x) {
+  // Without a term that bounds steps, not even the check that the geometry is at x (a pass over
+  // both copies of x, at every iteration of a solve).
+  if (std::none_of(terms_.begin(), terms_.end(), [](const auto& t) { return t->bounds_steps(); })) return INFINITY;
   if (!geom_.current_at(x, needs_)) geom_.update(x, needs_);  // usually current: x was just evaluated
   double bound = INFINITY;
   for (const auto& t : terms_) bound = std::min(bound, t->step_bound(geom_));

@@ -97,6 +97,8 @@ class Term {
   /// The largest distance any vertex may move in one step from this geometry without breaking
   /// what the term guarantees (self-avoidance: no pair crosses within a step); +inf for the rest.
   virtual double step_bound(const Geometry&) const { return INFINITY; }
+  /// Whether step_bound can be finite: the model asks before it brings its geometry up to x.
+  virtual bool bounds_steps() const { return false; }
   /// Adds this term's energy per vertex (each element's energy shared equally by the vertices of
   /// its edge or face; a global term's spread in proportion to vertex area) for visualisation.
   virtual void vertex_energies(const Geometry& g, std::vector<double>& per_vertex) const = 0;

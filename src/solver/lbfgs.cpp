@@ -147,7 +147,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
     // in f is at round-off, where Armijo can no longer be decided (src/solver/README.md).
     // A term may bound how far a vertex moves in one step (self-avoidance: no pair may cross
     // within it); a step at that bound that still wants to be longer is taken as it is.
-    const double a_max = problem.step_bound(x) / std::max(largest_displacement(d), 1e-300);
+    const double a_max = problem.longest_step(x, d);
     double lo = 0, hi = INFINITY, a = std::min({1.0, step_cap / std::max(inf_norm(d), 1e-300), a_max});
     bool accepted = false;
     energy::Evaluation en;

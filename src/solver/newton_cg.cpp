@@ -85,7 +85,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
       gp = dot(g, p);
     }
     // Backtracking from the full step, capped, and bounded as lbfgs's (self-avoidance's bound).
-    const double a_max = problem.step_bound(x) / std::max(largest_displacement(p), 1e-300);
+    const double a_max = problem.longest_step(x, p);
     double a = std::min({1.0, max_step / std::max(inf_norm(p), 1e-300), a_max});
     bool accepted = false;
     energy::Evaluation en;

@@ -1,5 +1,7 @@
 #include "solver/problem.h"
 
+#include "solver/solver.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -173,6 +175,11 @@ double Problem::membrane_energy(const energy::Evaluation& e) const {
   for (std::size_t i = 0; i < model_->terms().size(); ++i)
     if (model_->terms()[i]->law() != energy::LawKind::Linear) sum += std::abs(e.per_term[i]);
   return sum;
+}
+
+double Problem::longest_step(std::span<const double> x, const std::vector<double>& d) {
+  const double bound = model_->step_bound(x);
+  return std::isfinite(bound) ? bound / std::max(largest_displacement(d), 1e-300) : INFINITY;
 }
 
 }  // namespace rbc::solver

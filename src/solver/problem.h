@@ -91,8 +91,9 @@ class Problem {
   energy::Model::RankOnes gauss_newton(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
   /// What the terms that state it add beyond Gauss–Newton (energy::Model::curvature).
   void curvature(std::span<const double> x, energy::BlockSink& local, unsigned mask = ~0u);
-  /// How far one step may move a vertex (energy::Model::step_bound).
-  double step_bound(std::span<const double> x) { return model_->step_bound(x); }
+  /// The longest step a·d from x that moves no vertex further than the terms allow
+  /// (energy::Model::step_bound); +inf when no term bounds steps.
+  double longest_step(std::span<const double> x, const std::vector<double>& d);
 
  private:
   energy::Model* model_;
