@@ -109,14 +109,15 @@ void TriangularSolve::backward(int begin, int end) const {
       for (int t = 0; t < len; ++t) {
         const double la = value_[from_a + t], lb = value_[from_b + t];
         const double* x = &y[W * i_[from_b + t]];
-        for (int c = 0; c < W; ++c) a[c] -= la * x[c], b[c] -= lb * x[c];
+        // Each statement a loop of its own over the lanes: so grouped, the compiler keeps a's and
+        // b's lanes in vector registers (one loop for both made the width-3 apply 5 % slower).
+        for (int c = 0; c < W; ++c) a[c] -= la * x[c];
+        for (int c = 0; c < W; ++c) b[c] -= lb * x[c];
       }
       const double e = inv_diag_[j], g = value_[p_[j - 1] + 1], d = inv_diag_[j - 1];
-      for (int c = 0; c < W; ++c) {
-        b[c] *= e;
-        y[W * j + c] = b[c];
-        y[W * (j - 1) + c] = (a[c] - g * b[c]) * d;
-      }
+      for (int c = 0; c < W; ++c) b[c] *= e;
+      for (int c = 0; c < W; ++c) y[W * j + c] = b[c];
+      for (int c = 0; c < W; ++c) y[W * (j - 1) + c] = (a[c] - g * b[c]) * d;
       --j;
       continue;
     }
