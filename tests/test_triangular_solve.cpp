@@ -77,19 +77,25 @@ Rows solve_on(int threads, const solver::TriangularSolve& s, const Rows& b) {
   return x;
 }
 
-// A 15 × 7 grid: the 7 × 7 blocks left and right of the middle column, then that column. The
-// bands of each block make its tree a chain, so both end below the separator's first column.
-TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
-  const int w = 15, h = 7, n = w * h;
+// A 15 × 7 grid ordered by one nested dissection by hand: the 7 × 7 blocks left and right of the
+// middle column, then that column. Within a block the numbering is row by row, which is not a
+// band of width 1 in the 7 × 7 block but still gives each column its parent just after it (the
+// next grid cell is a neighbour or fills in): the tree of each block is a chain, so both end
+// below the separator's first column.
+constexpr int kGridW = 15, kGridH = 7;
+std::vector<int> dissected_grid_order() {
   std::vector<int> perm;
   for (int part : {0, 1, 2})
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if ((part == 0 && x < 7) || (part == 1 && x > 7) || (part == 2 && x == 7)) perm.push_back(w * y + x);
-  // Within a block the numbering is row by row, which is not a band of width 1 in the 7 × 7 block
-  // but still gives each column its parent just after it (the next grid cell is a neighbour or
-  // fills in): the tree of each block is a chain.
-  const Eigen::MatrixXd A = grid_matrix(w, h);
+    for (int y = 0; y < kGridH; ++y)
+      for (int x = 0; x < kGridW; ++x)
+        if ((part == 0 && x < 7) || (part == 1 && x > 7) || (part == 2 && x == 7)) perm.push_back(kGridW * y + x);
+  return perm;
+}
+
+TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
+  const int h = kGridH, n = kGridW * kGridH;
+  const std::vector<int> perm = dissected_grid_order();
+  const Eigen::MatrixXd A = grid_matrix(kGridW, kGridH);
   const Factor f = factor_of(A, perm);
   solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
   s.set_values(f.x.data());
@@ -106,13 +112,9 @@ TEST(TriangularSolve, SplitsBelowTheSeparatorAndSolvesAsADenseCholesky) {
 // vector's solution is the bits of its own width-3 solve, on one thread and on two. A width the
 // solve does not have is refused by name.
 TEST(TriangularSolve, SeveralVectorsSideBySideGiveEachOnesOwnBits) {
-  const int w = 15, h = 7, n = w * h;
-  std::vector<int> perm;
-  for (int part : {0, 1, 2})
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if ((part == 0 && x < 7) || (part == 1 && x > 7) || (part == 2 && x == 7)) perm.push_back(w * y + x);
-  const Factor f = factor_of(grid_matrix(w, h), perm);
+  const int n = kGridW * kGridH;
+  const std::vector<int> perm = dissected_grid_order();
+  const Factor f = factor_of(grid_matrix(kGridW, kGridH), perm);
   solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
   s.set_values(f.x.data());
   ASSERT_LT(s.separator(), n);  // the split path, as the preconditioner's large factors take
