@@ -112,20 +112,23 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
   }
   if (ready_ && k > 0) {
     Z_.resize(n, k);
-    if (kind_ != PreconditionerKind::Vertex) Z_ = factor_.solve(U_);
-    // Vertex mode: up to four columns in one solve, side by side in each vertex's row (the
-    // factor read once for all; the same bits as one column at a time).
-    const int nv = n / 3;
-    for (int first = 0; kind_ == PreconditionerKind::Vertex && first < k; first += 4) {
-      const int cols = std::min(4, k - first), width = 3 * cols;
-      std::vector<double> u(static_cast<std::size_t>(n) * cols), z(u.size());
-      for (int v = 0; v < nv; ++v)
-        for (int c = 0; c < cols; ++c)
-          for (int d = 0; d < 3; ++d) u[width * v + 3 * c + d] = U_(3 * v + d, first + c);
-      factor_.solve_rows(u.data(), z.data(), nv, width);
-      for (int v = 0; v < nv; ++v)
-        for (int c = 0; c < cols; ++c)
-          for (int d = 0; d < 3; ++d) Z_(3 * v + d, first + c) = z[width * v + 3 * c + d];
+    if (kind_ != PreconditionerKind::Vertex) {
+      Z_ = factor_.solve(U_);
+    } else {
+      // Up to four columns in one solve, side by side in each vertex's row (the factor read once
+      // for all; the same bits as one column at a time).
+      const int nv = n / 3;
+      for (int first = 0; first < k; first += 4) {
+        const int cols = std::min(4, k - first), width = 3 * cols;
+        std::vector<double> u(static_cast<std::size_t>(n) * cols), z(u.size());
+        for (int v = 0; v < nv; ++v)
+          for (int c = 0; c < cols; ++c)
+            for (int d = 0; d < 3; ++d) u[width * v + 3 * c + d] = U_(3 * v + d, first + c);
+        factor_.solve_rows(u.data(), z.data(), nv, width);
+        for (int v = 0; v < nv; ++v)
+          for (int c = 0; c < cols; ++c)
+            for (int d = 0; d < 3; ++d) Z_(3 * v + d, first + c) = z[width * v + 3 * c + d];
+      }
     }
     small_ = Eigen::MatrixXd::Identity(k, k) + w_.asDiagonal() * (U_.transpose() * Z_);
     small_lu_.compute(small_);

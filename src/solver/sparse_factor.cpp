@@ -92,9 +92,10 @@ struct SparseFactor::Impl {
   cholmod_factor* L = nullptr;
   // Storage::Compact: the solves' copy of L without the zeros that relaxed amalgamation pads the
   // supernodes with (L keeps its supernodal form for the next factorisation). Its pattern is L's
-  // true one, found once by a symbolic factorisation (factor_pattern.h: 12 ms at 40 962 vertices,
-  // where copying the factor, converting it to simplicial and pruning the copy with
-  // cholmod_resymbol took 150 ms); later factorisations only gather its values from L's blocks, at
+  // true one, found once by a symbolic factorisation (factor_pattern.h; the whole copy, pattern,
+  // map and solve set up, took 46 ms at 40 962 vertices, where copying the factor, converting it to
+  // simplicial and pruning the copy with cholmod_resymbol took 150 ms); later factorisations only
+  // gather its values from L's blocks, at
   // `source` (no allocation, no page faults: the level-4 run took 25 % longer when the copy was
   // made afresh each time).
   bool compact_storage = false;  // asked for Storage::Compact
