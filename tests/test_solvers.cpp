@@ -10,6 +10,7 @@
 #include "config/scene_mesh.h"
 #include "mesh/shapes.h"
 #include "solver/preconditioner.h"
+#include "solver/rebuild_rule.h"
 #include "solver/solver.h"
 
 using namespace rbc;
@@ -87,6 +88,39 @@ TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
     EXPECT_NEAR(apb, bpa, 1e-10 * std::abs(apb));
     EXPECT_GT(apa, 0);
   }
+}
+
+// The rebuild rule: due every precondition_every iterations; skipped while no vertex has moved
+// precondition_move mean edge lengths since the last rebuild, but at most twice in a row.
+TEST(Preconditioner, ADueRebuildWaitsForAMoveButNotMoreThanTwice) {
+  const auto s = config::default_scene(kSmallDiscocyte);
+  const auto m = config::build_meshes(s);
+  energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
+  solver::Problem problem(model, m.start);
+  solver::Preconditioner P(problem, 1.0);
+  ASSERT_TRUE(P.rebuild(m.start));
+  solver::Options o;
+  o.precondition_every = 5;
+  o.precondition_move = 0.1;
+  const double l = 1.0;  // µm: the rule's length scale, so one vertex moved by 0.2 is past it
+  solver::RebuildRule rule(o, l);
+  std::vector<double> x = m.start;
+  EXPECT_FALSE(rule.due(0, P, x));
+  EXPECT_FALSE(rule.due(3, P, x));   // not a multiple of 5
+  EXPECT_FALSE(rule.due(5, P, x));   // unmoved: skipped once
+  x[3 * 7 + 1] += 0.09;              // within the distance
+  EXPECT_FALSE(rule.due(10, P, x));  // skipped twice
+  EXPECT_TRUE(rule.due(15, P, x));   // the third due one in a row is kept
+  ASSERT_TRUE(P.rebuild(x));
+  EXPECT_FALSE(rule.due(20, P, x));
+  x[3 * 11 + 2] -= 0.2;  // one vertex past the distance from the new build point
+  EXPECT_TRUE(rule.due(25, P, x));
+  ASSERT_TRUE(P.rebuild(x));
+  // A distance of 0: every due iteration at which anything moved (the rule before the option).
+  o.precondition_move = 0;
+  solver::RebuildRule every(o, l);
+  x[0] += 1e-12;
+  EXPECT_TRUE(every.due(5, P, x));
 }
 
 // The line searches check the limits only when an evaluation reports an element on its law's

@@ -5,6 +5,7 @@
 
 #include "mesh/mesh_quality.h"
 #include "solver/preconditioner.h"
+#include "solver/rebuild_rule.h"
 #include "util/lanes.h"
 
 namespace rbc::solver {
@@ -95,6 +96,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton
   // model (positive definite) can promise steps the true, buckling energy does not honour.
   const double max_step = 0.5 * problem.mean_length(x);
+  RebuildRule rebuild_due(o, problem.mean_length(x));
   double step_cap = max_step;
   bool restarted = false;  // the line search of this iteration already failed once
   std::deque<Pair> mem;
@@ -128,7 +130,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
       r.stop_reason = "mesh_quality";
       break;
     }
-    if (iter > 0 && iter % o.precondition_every == 0) {
+    if (rebuild_due.due(iter, P, x)) {
       P.rebuild(x);
       ++r.factorizations;
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/preconditioner.h"
+#include "solver/rebuild_rule.h"
 
 namespace rbc::solver {
 namespace {
@@ -32,6 +33,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
   P.rebuild(x);
   r.factorizations = 1;
   const double lbar = problem.mean_length(x), max_step = kStepCap * lbar;
+  RebuildRule rebuild_due(o, lbar);
   const double g0 = std::sqrt(dot(g, g));
   const std::size_t n = x.size();
   std::vector<double> p(n), res(n), z, d, Hd(n), xh(n), gh;
@@ -39,7 +41,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
   long products = 0;
   auto state = [&] { return Checkpoint{"newton", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous, {}}; };
   while (!mon.done(g, r)) {
-    if (iter > 0 && iter % o.precondition_every == 0) {
+    if (rebuild_due.due(iter, P, x)) {
       P.rebuild(x);
       ++r.factorizations;
     }

@@ -29,6 +29,7 @@ struct Options {
   int memory = 10;                // L-BFGS curvature pairs
   long checkpoint_every = 10000;  // iterations (verlet: steps) between checkpoints; 0: only the final one
   int precondition_every = 20;    // iterations between preconditioner rebuilds
+  double precondition_move = 0;   // a due rebuild waits until a vertex has moved this many mean edge lengths
   double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
   PreconditionerKind preconditioner = PreconditionerKind::Vertex;
   bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
@@ -96,6 +97,10 @@ void describe_options(Visitor& v) {
             &Options::checkpoint_every, 0, 1000000000);
   v.integer("solver.precondition_every", "iterations between preconditioner rebuilds", &Options::precondition_every, 1,
             100000);
+  v.real("solver.precondition_move",
+         "a due rebuild is skipped until some vertex has moved this many mean edge lengths since the last one "
+         "(0: rebuild every precondition_every iterations)",
+         Dim::None, &Options::precondition_move, 0, big);
   v.real("solver.sigma", "shift σ of the Gauss–Newton preconditioner (P = GN + σI)", Dim::Stiffness, &Options::sigma, 0,
          big, true);
   v.choice("solver.preconditioner",

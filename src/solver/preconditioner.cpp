@@ -103,6 +103,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     blocks_.assemble(sigma_, K_);
   }
   ready_ = factor_.factorize(K_);  // vertex: the pattern is fixed by the mesh, analysed once
+  built_at_ = x;
   const int k = static_cast<int>(gn.u.size());
   U_.resize(n, k);
   w_.resize(k);
@@ -134,6 +135,15 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     small_lu_.compute(small_);
   }
   return ready_;
+}
+
+bool Preconditioner::moved_beyond(const std::vector<double>& x, double distance) const {
+  const double limit = distance * distance;
+  for (std::size_t i = 0; i + 2 < x.size(); i += 3) {
+    const double dx = x[i] - built_at_[i], dy = x[i + 1] - built_at_[i + 1], dz = x[i + 2] - built_at_[i + 2];
+    if (dx * dx + dy * dy + dz * dz > limit) return true;
+  }
+  return false;
 }
 
 void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double>& out) const {

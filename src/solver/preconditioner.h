@@ -25,6 +25,8 @@ class Preconditioner {
   Preconditioner(Problem& problem, double sigma, PreconditionerKind kind = PreconditionerKind::Vertex);
   /// Assembles and factorises at x. Returns false if the factorisation failed.
   bool rebuild(const std::vector<double>& x);
+  /// Whether some vertex is farther than `distance` from where it was at the last rebuild.
+  bool moved_beyond(const std::vector<double>& x, double distance) const;
   /// out = P⁻¹ v.
   void apply(const std::vector<double>& v, std::vector<double>& out) const;
   /// OUT = P⁻¹ V for every column at once (the full kind solves them in one pass).
@@ -45,6 +47,7 @@ class Preconditioner {
   Eigen::VectorXd w_;      // their weights
   Eigen::MatrixXd small_;  // I + W UᵀZ, factorised below
   Eigen::PartialPivLU<Eigen::MatrixXd> small_lu_;
+  std::vector<double> built_at_;  // the x of the last rebuild
   bool ready_ = false;
 };
 
