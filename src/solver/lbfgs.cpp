@@ -41,12 +41,10 @@ struct Pair {
 };
 
 // d = −H g by the two-loop recursion with H0 = P⁻¹, each axpy fused with the next dot product.
-// q is the caller's workspace, so that no iteration allocates (and first touches) a vector.
 void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::vector<double>& g,
-               std::vector<double>& q, std::vector<double>& d) {
+               std::vector<double>& d) {
   const std::size_t m = mem.size();
-  q = g;
-  std::vector<double>& r = d;
+  std::vector<double> q = g, r;
   std::vector<double> alpha(m);
   if (m > 0) alpha[m - 1] = mem[m - 1].rho * dot(mem[m - 1].s, q);
   for (std::size_t k = m - 1; m > 0 && k-- > 0;)  // q −= α_{k+1} y_{k+1}; α_k = ρ_k s_k·q
@@ -59,7 +57,8 @@ void direction(const std::deque<Pair>& mem, const Preconditioner& P, const std::
     beta = mem[k + 1].rho * axpy_dot(alpha[k] - beta, mem[k].s, r, mem[k + 1].y);
   if (m > 0)
     for (std::size_t i = 0; i < r.size(); ++i) r[i] += mem[m - 1].s[i] * (alpha[m - 1] - beta);
-  for (double& di : d) di = -di;
+  d.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) d[i] = -r[i];
 }
 
 // What most likely holds a stalled run, from the state it stalled in: collapsing triangles
@@ -84,7 +83,7 @@ std::string stall_cause(Problem& problem, const std::vector<double>& x) {
 Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mon) {
   constexpr double c1 = 1e-4, c2 = 0.9;
   Result r;
-  std::vector<double> x = problem.x(), g, xn, gn, d, q;
+  std::vector<double> x = problem.x(), g, xn, gn, d;
   long iter = 0;
   if (const Checkpoint* c = hooks.resume) {  // x and the count; the curvature memory starts empty
     x = c->x, iter = c->iteration;
@@ -101,7 +100,6 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   double step_cap = max_step;
   bool restarted = false;  // the line search of this iteration already failed once
   std::deque<Pair> mem;
-  Pair p;  // the next pair; once the memory is full, the storage of the one it replaces
   auto state = [&] { return Checkpoint{"lbfgs", iter, problem.evaluations(), 0, 0, 0, 0, x, {}, r.x_previous, {}}; };
   // Stall: U falls by less than 1e-5 (relative to the membrane's energy, not a load's) over 200
   // iterations while ‖∇U‖∞ stays above 1000·gtol and does not fall tenfold: the signature of the
@@ -138,12 +136,12 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
     }
     // Under a normal frame the step is projected too: the L-BFGS update of H0 = Π P⁻¹ Π (Π the
     // projection), since g and every pair already lie in its range.
-    direction(mem, P, g, q, d);
+    direction(mem, P, g, d);
     problem.project(d);
     double gd = dot(g, d);
     if (!(gd < 0)) {  // not a descent direction: forget the curvature pairs
       mem.clear();
-      direction(mem, P, g, q, d);
+      direction(mem, P, g, d);
       problem.project(d);
       gd = dot(g, d);
     }
@@ -195,20 +193,16 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
           stall_cause(problem, x);
       break;
     }
-    p.s.resize(x.size()), p.y.resize(x.size());
+    Pair p{std::vector<double>(x.size()), std::vector<double>(x.size()), 0};
     for (std::size_t i = 0; i < x.size(); ++i) p.s[i] = xn[i] - x[i], p.y[i] = gn[i] - g[i];
     const double sy = dot(p.s, p.y);
     if (sy > 1e-16 * std::sqrt(dot(p.s, p.s) * dot(p.y, p.y))) {
       p.rho = 1 / sy;
       mem.push_back(std::move(p));
-      p = Pair{};
-      if (static_cast<int>(mem.size()) > o.memory) {
-        p = std::move(mem.front());
-        mem.pop_front();
-      }
+      if (static_cast<int>(mem.size()) > o.memory) mem.pop_front();
     }
     restarted = false, step_cap = max_step;
-    r.x_previous.swap(x);  // the iterate before; x's old storage becomes the next trial point's
+    r.x_previous = x;
     x.swap(xn);
     g.swap(gn);
     e = en;
