@@ -62,18 +62,22 @@ Rows right_hand_sides(int n) {
   return b;
 }
 
-Rows solve_on(int threads, const solver::TriangularSolve& s, const Rows& b) {
+void solve_on(int threads, const solver::TriangularSolve& s, const double* b, double* x, int width) {
 #if defined(_OPENMP)
   const int original = omp_get_max_threads();
   omp_set_num_threads(threads);
 #else
   (void)threads;
 #endif
-  Rows x(b.rows(), 3);
-  s.solve(b.data(), x.data());
+  s.solve(b, x, width);
 #if defined(_OPENMP)
   omp_set_num_threads(original);
 #endif
+}
+
+Rows solve_on(int threads, const solver::TriangularSolve& s, const Rows& b) {
+  Rows x(b.rows(), 3);
+  solve_on(threads, s, b.data(), x.data(), 3);
   return x;
 }
 
@@ -134,14 +138,7 @@ TEST(TriangularSolve, SeveralVectorsSideBySideGiveEachOnesOwnBits) {
       for (int r = 0; r < n; ++r)
         for (int v = 0; v < vectors; ++v)
           for (int c = 0; c < 3; ++c) b[width * r + 3 * v + c] = single[v](r, c);
-#if defined(_OPENMP)
-      const int original = omp_get_max_threads();
-      omp_set_num_threads(threads);
-#endif
-      s.solve(b.data(), x.data(), width);
-#if defined(_OPENMP)
-      omp_set_num_threads(original);
-#endif
+      solve_on(threads, s, b.data(), x.data(), width);
       for (int r = 0; r < n; ++r)
         for (int v = 0; v < vectors; ++v)
           for (int c = 0; c < 3; ++c)

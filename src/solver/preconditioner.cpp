@@ -138,6 +138,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
 }
 
 bool Preconditioner::moved_beyond(const std::vector<double>& x, double distance) const {
+  if (built_at_.size() != x.size()) return true;  // never built
   const double limit = distance * distance;
   for (std::size_t i = 0; i + 2 < x.size(); i += 3) {
     const double dx = x[i] - built_at_[i], dy = x[i + 1] - built_at_[i + 1], dz = x[i + 2] - built_at_[i + 2];

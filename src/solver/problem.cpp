@@ -1,9 +1,9 @@
 #include "solver/problem.h"
 
-#include "solver/solver.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "solver/solver.h"
 
 namespace rbc::solver {
 
