@@ -234,37 +234,44 @@ TEST(BlockAssembly, CompressesTheBlocksIntoTheLowerTriangleExactly) {
       EXPECT_EQ(seen[i * n + j], dense.H[i * n + j] + (i == j ? shift : 0.0)) << i << "," << j;
 }
 
-// The vertex preconditioner's matrix, rebuilt from the dense Gauss–Newton blocks by its rule:
-// a 3×3 block's trace/3 where its two vertices are one or share an edge; where they do not (a
-// hinge's two wings), |trace/3| on both diagonals; then the shift. The preconditioner forms the
-// traces as dot products of the gradients without the blocks, so this is an independent sum.
-TEST(VertexPreconditioner, KeepsEachBlocksTraceOnTheOneRingAndMovesTheRestToTheDiagonal) {
+// The vertex and hinge preconditioners' matrices, rebuilt from the dense Gauss–Newton blocks by
+// their rule: a 3×3 block's trace/3 where its two vertices are one or share an edge, and in the
+// hinge kind where they are a hinge's two wings; anywhere else, |trace/3| on both diagonals; then
+// the shift. The preconditioner forms the traces as dot products of the gradients without the
+// blocks, so this is an independent sum.
+void expect_traces_on_the_pattern(solver::PreconditionerKind kind) {
+  const bool wings_kept = kind == solver::PreconditionerKind::Hinge;
   const test::PerturbedSfs m(1, 0.02, 9);
   energy::Model model(m.sfs.mesh, m.x, at_rest(test::all_terms(energy::TermForm::Nonlinear), m.sfs.mesh, m.x), true);
   const int n = model.dimension(), nv = n / 3;
   test::DenseSink dense(n);
   model.gauss_newton(m.x, dense);
-  std::vector<char> ring(static_cast<std::size_t>(nv) * nv, 0);
-  for (const mesh::Edge& e : m.sfs.mesh.edges()) ring[e.v1 * nv + e.v2] = ring[e.v2 * nv + e.v1] = 1;
+  std::vector<char> ring(static_cast<std::size_t>(nv) * nv, 0), wing(ring.size(), 0);
+  for (const mesh::Edge& e : m.sfs.mesh.edges()) {
+    ring[e.v1 * nv + e.v2] = ring[e.v2 * nv + e.v1] = 1;
+    wing[e.w3 * nv + e.w4] = wing[e.w4 * nv + e.w3] = 1;
+  }
   const double shift = 0.37;
   std::vector<double> want(static_cast<std::size_t>(nv) * nv, 0.0);
-  int wings = 0;
+  int outside = 0;
   for (int a = 0; a < nv; ++a) {
     want[a * nv + a] += shift;
     for (int b = 0; b <= a; ++b) {
       double t = 0;
       for (int i = 0; i < 3; ++i) t += dense.H[(3 * a + i) * n + 3 * b + i] / 3;
-      if (a == b || ring[a * nv + b]) {
+      if (a == b || ring[a * nv + b] || (wings_kept && wing[a * nv + b])) {
         want[a * nv + b] += t;
       } else if (t != 0) {
-        ++wings;
+        ++outside;
+        EXPECT_TRUE(wing[a * nv + b]) << a << "," << b;  // only a hinge couples vertices off the 1-ring
         want[a * nv + a] += std::abs(t), want[b * nv + b] += std::abs(t);
       }
     }
   }
-  EXPECT_EQ(wings, m.sfs.mesh.num_edges());  // every hinge couples its wings, and nothing else does
+  EXPECT_EQ(outside, wings_kept ? 0 : m.sfs.mesh.num_edges());  // every hinge couples its wings
   solver::Problem problem(model, m.x);
-  solver::Preconditioner P(problem, shift, solver::PreconditionerKind::Vertex);
+  solver::Preconditioner P(problem, shift, kind);
+  ASSERT_EQ(P.kind(), kind);
   ASSERT_TRUE(P.rebuild(m.x));
   const Eigen::SparseMatrix<double>& K = P.matrix();
   ASSERT_EQ(K.rows(), nv);
@@ -274,6 +281,14 @@ TEST(VertexPreconditioner, KeepsEachBlocksTraceOnTheOneRingAndMovesTheRestToTheD
   for (int a = 0; a < nv; ++a)
     for (int b = 0; b <= a; ++b)
       EXPECT_NEAR(got[a * nv + b], want[a * nv + b], 1e-12 * std::abs(want[a * nv + a])) << a << "," << b;
+}
+
+TEST(VertexPreconditioner, KeepsEachBlocksTraceOnTheOneRingAndMovesTheRestToTheDiagonal) {
+  expect_traces_on_the_pattern(solver::PreconditionerKind::Vertex);
+}
+
+TEST(HingePreconditioner, KeepsEachBlocksTraceOnTheOneRingAndTheHingesWings) {
+  expect_traces_on_the_pattern(solver::PreconditionerKind::Hinge);
 }
 
 // A receiver of three parts: each records the outer products it is given. Every element term

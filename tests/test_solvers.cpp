@@ -71,12 +71,13 @@ TEST(Solvers, PreconditionedLbfgsFindsTheSymmetricBiconcaveDiscocyte) {
   EXPECT_LT(s.r.worst_limit_fraction, 0.98);
 }
 
-TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInBothKinds) {
+TEST(Preconditioner, InverseIsSymmetricPositiveDefiniteInEveryKind) {
   const auto s = config::default_scene(kSmallDiscocyte);
   const auto m = config::build_meshes(s);
   energy::Model model(m.reference.mesh, m.reference.x, s.model, true);
   solver::Problem problem(model, m.start);
-  for (auto kind : {solver::PreconditionerKind::Vertex, solver::PreconditionerKind::Full}) {
+  for (auto kind :
+       {solver::PreconditionerKind::Vertex, solver::PreconditionerKind::Hinge, solver::PreconditionerKind::Full}) {
     solver::Preconditioner P(problem, 1.0, kind);
     ASSERT_TRUE(P.rebuild(m.start));
     std::vector<double> a(model.dimension()), b(model.dimension()), pa, pb;
@@ -103,7 +104,7 @@ TEST(Preconditioner, ADueRebuildWaitsForAMoveButNotMoreThanTwice) {
   o.precondition_every = 5;
   o.precondition_move = 0.1;
   const double l = 1.0;  // µm: the rule's length scale, so one vertex moved by 0.2 is past it
-  solver::RebuildRule rule(o, l);
+  solver::RebuildRule rule(o, l, P.kind());
   std::vector<double> x = m.start;
   EXPECT_FALSE(rule.due(0, P, x));
   EXPECT_FALSE(rule.due(3, P, x));   // not a multiple of 5
@@ -118,9 +119,31 @@ TEST(Preconditioner, ADueRebuildWaitsForAMoveButNotMoreThanTwice) {
   ASSERT_TRUE(P.rebuild(x));
   // A distance of 0: every due iteration at which anything moved (the rule before the option).
   o.precondition_move = 0;
-  solver::RebuildRule every(o, l);
+  solver::RebuildRule every(o, l, P.kind());
   x[0] += 1e-12;
   EXPECT_TRUE(every.due(5, P, x));
+  // Auto (negative): 0.1 with the hinge preconditioner, every due rebuild with the others; a
+  // distance given is taken whatever the kind.
+  o.precondition_move = -1;
+  EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Hinge), 0.1);
+  EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Vertex), 0.0);
+  EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Full), 0.0);
+  o.precondition_move = 0.3;
+  EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Vertex), 0.3);
+}
+
+// Auto takes the vertex preconditioner below kHingeFromVertices vertices and the hinge one from
+// there; a kind named is kept at any size.
+TEST(Preconditioner, AutoTakesTheHingeKindFromTwentyThousandVertices) {
+  using solver::PreconditionerKind;
+  EXPECT_EQ(solver::kHingeFromVertices, 20000);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Auto, 10242), PreconditionerKind::Vertex);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Auto, 19999), PreconditionerKind::Vertex);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Auto, 20000), PreconditionerKind::Hinge);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Auto, 40962), PreconditionerKind::Hinge);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Vertex, 40962), PreconditionerKind::Vertex);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Hinge, 642), PreconditionerKind::Hinge);
+  EXPECT_EQ(solver::resolve(PreconditionerKind::Full, 40962), PreconditionerKind::Full);
 }
 
 // The line searches check the limits only when an evaluation reports an element on its law's

@@ -165,6 +165,35 @@ void expect_unsplit_and_right(const Eigen::MatrixXd& A, const std::vector<int>& 
   EXPECT_LT((solve_on(2, s, b) - expected).norm(), 1e-12 * expected.norm());
 }
 
+// A dense matrix: its factor is one supernode of 45 columns, which the solve takes in pieces of at
+// most 16 (the wide kernels, the rows below four at a time and the rest one by one). Right, and
+// each of four vectors side by side gets the bits of its own solve.
+TEST(TriangularSolve, ADenseFactorIsSolvedInWideSupernodes) {
+  const int n = 45;
+  Eigen::MatrixXd A(n, n);
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < n; ++c) A(r, c) = 1.0 / (1.0 + std::abs(r - c)) + (r == c ? n : 0.0);
+  std::vector<int> perm(n);
+  for (int k = 0; k < n; ++k) perm[k] = (7 * k) % n;  // 7 and 45 coprime: a permutation
+  const Factor f = factor_of(A, perm);
+  ASSERT_EQ(f.i.size(), static_cast<std::size_t>(n * (n + 1) / 2));  // dense: nothing dropped
+  solver::TriangularSolve s(n, f.p.data(), f.i.data(), perm.data());
+  s.set_values(f.x.data());
+  EXPECT_EQ(s.separator(), n);  // a chain of columns: no split
+  const Rows b = right_hand_sides(n);
+  const Eigen::MatrixXd expected = A.llt().solve(b);
+  const Rows one = solve_on(1, s, b);
+  EXPECT_LT((one - expected).norm(), 1e-13 * expected.norm());
+  std::vector<double> wide(12 * static_cast<std::size_t>(n)), x(wide.size());
+  for (int r = 0; r < n; ++r)
+    for (int v = 0; v < 4; ++v)
+      for (int c = 0; c < 3; ++c) wide[12 * r + 3 * v + c] = b(r, c);
+  solve_on(2, s, wide.data(), x.data(), 12);
+  for (int r = 0; r < n; ++r)
+    for (int v = 0; v < 4; ++v)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(x[12 * r + 3 * v + c], one(r, c)) << r << " " << v << " " << c;
+}
+
 // A chain (a path graph in its own order): every column has one child, nothing to split.
 TEST(TriangularSolve, AChainIsSolvedSerially) {
   const int n = 50;

@@ -96,7 +96,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton
   // model (positive definite) can promise steps the true, buckling energy does not honour.
   const double lbar = problem.mean_length(x), max_step = 0.5 * lbar;
-  RebuildRule rebuild_due(o, lbar);
+  RebuildRule rebuild_due(o, lbar, P.kind());
   double step_cap = max_step;
   bool restarted = false;  // the line search of this iteration already failed once
   std::deque<Pair> mem;

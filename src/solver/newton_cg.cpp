@@ -33,7 +33,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
   P.rebuild(x);
   r.factorizations = 1;
   const double lbar = problem.mean_length(x), max_step = kStepCap * lbar;
-  RebuildRule rebuild_due(o, lbar);
+  RebuildRule rebuild_due(o, lbar, P.kind());
   const double g0 = std::sqrt(dot(g, g));
   const std::size_t n = x.size();
   std::vector<double> p(n), res(n), z, d, Hd(n), xh(n), gh;

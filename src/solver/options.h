@@ -12,9 +12,10 @@
 namespace rbc::solver {
 
 enum class Method { Lbfgs, Nlopt, Ipopt, Verlet, Newton };
-/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃, or the full
-/// 3·#V Gauss–Newton matrix.
-enum class PreconditionerKind { Vertex, Full };
+/// The L-BFGS preconditioner (preconditioner.h): the isotropic vertex matrix K ⊗ I₃ on the 1-ring
+/// (vertex) or with the bending hinges' wing couplings as well (hinge), or the full 3·#V
+/// Gauss–Newton matrix; auto takes vertex below kHingeFromVertices vertices and hinge from there.
+enum class PreconditionerKind { Auto, Vertex, Hinge, Full };
 /// Tangential mesh regularisation between minimisation cycles (regularisation.h): auto = on for a
 /// fluid membrane (no spring, no local-area term), off with a skeleton.
 enum class Regularise { Auto, On, Off };
@@ -29,9 +30,10 @@ struct Options {
   int memory = 10;                // L-BFGS curvature pairs
   long checkpoint_every = 10000;  // iterations (verlet: steps) between checkpoints; 0: only the final one
   int precondition_every = 20;    // iterations between preconditioner rebuilds
-  double precondition_move = 0;   // a due rebuild waits until a vertex has moved this many mean edge lengths
-  double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
-  PreconditionerKind preconditioner = PreconditionerKind::Vertex;
+  double precondition_move =
+      -1;              // a due rebuild waits until a vertex has moved this many mean edge lengths (< 0: auto)
+  double sigma = 1.0;  // ε/µm²: shift of the Gauss–Newton preconditioner
+  PreconditionerKind preconditioner = PreconditionerKind::Auto;
   bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
   bool ipopt_warm_start = true;      // ipopt: start from the L-BFGS penalty equilibrium
   long ipopt_max_iterations = 1000;  // ipopt: its own iterations (each costs several evaluations)
@@ -57,7 +59,10 @@ inline constexpr std::pair<std::string_view, Method> kMethodNames[] = {{"lbfgs",
                                                                        {"verlet", Method::Verlet},
                                                                        {"newton", Method::Newton}};
 inline constexpr std::pair<std::string_view, PreconditionerKind> kPreconditionerNames[] = {
-    {"vertex", PreconditionerKind::Vertex}, {"full", PreconditionerKind::Full}};
+    {"auto", PreconditionerKind::Auto},
+    {"vertex", PreconditionerKind::Vertex},
+    {"hinge", PreconditionerKind::Hinge},
+    {"full", PreconditionerKind::Full}};
 inline constexpr std::pair<std::string_view, Regularise> kRegulariseNames[] = {
     {"auto", Regularise::Auto}, {"on", Regularise::On}, {"off", Regularise::Off}};
 inline constexpr std::pair<std::string_view, StabilityMode> kStabilityNames[] = {
@@ -99,12 +104,15 @@ void describe_options(Visitor& v) {
             100000);
   v.real("solver.precondition_move",
          "a due rebuild is skipped until some vertex has moved this many mean edge lengths since the last one "
-         "(0: rebuild every precondition_every iterations)",
-         Dim::None, &Options::precondition_move, 0, big);
+         "(0: rebuild every precondition_every iterations; -1, auto: 0.1 with the hinge preconditioner, 0 "
+         "with the others)",
+         Dim::None, &Options::precondition_move, -1, big);
   v.real("solver.sigma", "shift σ of the Gauss–Newton preconditioner (P = GN + σI)", Dim::Stiffness, &Options::sigma, 0,
          big, true);
   v.choice("solver.preconditioner",
-           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix; cheap) or full",
+           "lbfgs preconditioner: vertex (isotropic K ⊗ I₃ of the Gauss–Newton matrix on the 1-ring; "
+           "cheap), hinge (the same with the bending hinges' wing couplings), full, or auto (vertex "
+           "below 20 000 vertices, hinge from there)",
            &Options::preconditioner, kPreconditionerNames);
   v.boolean("solver.constrain_delta_a", "ipopt: also hold ΔA = ΔA0 exactly (bilayer couple)",
             &Options::constrain_delta_a);

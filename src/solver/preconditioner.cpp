@@ -7,12 +7,15 @@
 namespace rbc::solver {
 namespace {
 
-// Vertex mode: trace/3 of each block, accumulated in place into a matrix whose (lower) pattern is
-// fixed once: the vertices and edges (the 1-ring). A hinge also couples its two wing vertices,
-// which share no edge; keeping those 2-ring entries fills the LDLᵀ factor tenfold (206 k against
-// ~20 k non-zeros at 2562 vertices). So they are dropped and their magnitude is added to both
+// Vertex and hinge mode: trace/3 of each block, accumulated in place into a matrix whose (lower)
+// pattern is fixed once: the vertices and edges (the 1-ring), and in hinge mode each hinge's two
+// wing vertices, which share no edge. Whatever falls outside the pattern (in vertex mode the
+// wings, in either a vertex bending's wider 2-ring) is dropped and its magnitude added to both
 // diagonals: [|m| −m; −m |m|] is positive semi-definite, so the result still dominates the
-// Gauss–Newton matrix and stays positive definite.
+// Gauss–Newton matrix and stays positive definite. The wings are what the dihedral bending's
+// stencil needs: moved to the diagonals, a smooth bend costs like a Laplacian instead of a
+// biharmonic, too stiff by (k l)⁻² at wavenumber k, four times more per icosphere level; kept, the
+// factor has 2.5× the entries (src/solver/README.md, "Hinge").
 class VertexSink final : public energy::BlockSink {
  public:
   // Sums into `values`, in the pattern of K; a second sink, if given, is the part for the
@@ -54,11 +57,13 @@ class VertexSink final : public energy::BlockSink {
   VertexSink* second_;
 };
 
-Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
+Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh, bool wings) {
   std::vector<Eigen::Triplet<double>> t;
   auto pair = [&t](int a, int b) { t.emplace_back(std::max(a, b), std::min(a, b), 0.0); };
   for (int v = 0; v < mesh.num_vertices(); ++v) pair(v, v);
   for (const mesh::Edge& e : mesh.edges()) pair(e.v1, e.v2);
+  if (wings)
+    for (const mesh::Edge& e : mesh.edges()) pair(e.w3, e.w4);
   Eigen::SparseMatrix<double> K(mesh.num_vertices(), mesh.num_vertices());
   K.setFromTriplets(t.begin(), t.end());
   K.makeCompressed();
@@ -67,15 +72,20 @@ Eigen::SparseMatrix<double> vertex_pattern(const mesh::TriMesh& mesh) {
 
 }  // namespace
 
+PreconditionerKind resolve(PreconditionerKind kind, int vertices) {
+  if (kind != PreconditionerKind::Auto) return kind;
+  return vertices < kHingeFromVertices ? PreconditionerKind::Vertex : PreconditionerKind::Hinge;
+}
+
 Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKind kind)
     : problem_(problem),
       sigma_(sigma),
-      kind_(kind),
-      blocks_(kind == PreconditionerKind::Full ? problem.mesh().num_vertices() : 0),
-      factor_(kind == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Compact,
-              kind == PreconditionerKind::Full ? 3 : 1) {
-  if (kind_ == PreconditionerKind::Vertex) {
-    K_ = vertex_pattern(problem.mesh());
+      kind_(resolve(kind, problem.mesh().num_vertices())),
+      blocks_(kind_ == PreconditionerKind::Full ? problem.mesh().num_vertices() : 0),
+      factor_(kind_ == PreconditionerKind::Full ? SparseFactor::Storage::Supernodal : SparseFactor::Storage::Compact,
+              kind_ == PreconditionerKind::Full ? 3 : 1) {
+  if (kind_ != PreconditionerKind::Full) {
+    K_ = vertex_pattern(problem.mesh(), kind_ == PreconditionerKind::Hinge);
     // Where the mesh's loops run on threads, the blocks are summed in two parts, one per half of
     // each term's elements (a rebuild at 40 962 vertices spent 25 of its ~100 ms in them, serially).
     if (problem.mesh().num_vertices() >= parallel::kThresholdVertices) second_half_.resize(K_.nonZeros());
@@ -89,7 +99,7 @@ Preconditioner::Preconditioner(Problem& problem, double sigma, PreconditionerKin
 bool Preconditioner::rebuild(const std::vector<double>& x) {
   const int n = problem_.dimension();
   energy::Model::RankOnes gn;
-  if (kind_ == PreconditionerKind::Vertex) {
+  if (kind_ != PreconditionerKind::Full) {
     double* values = K_.valuePtr();
     std::fill(values, values + K_.nonZeros(), 0.0);
     std::fill(second_half_.begin(), second_half_.end(), 0.0);
@@ -102,7 +112,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
     gn = problem_.gauss_newton(x, blocks_);
     blocks_.assemble(sigma_, K_);
   }
-  ready_ = factor_.factorize(K_);  // vertex: the pattern is fixed by the mesh, analysed once
+  ready_ = factor_.factorize(K_);  // vertex, hinge: the pattern is fixed by the mesh, analysed once
   built_at_ = x;
   const int k = static_cast<int>(gn.u.size());
   U_.resize(n, k);
@@ -113,7 +123,7 @@ bool Preconditioner::rebuild(const std::vector<double>& x) {
   }
   if (ready_ && k > 0) {
     Z_.resize(n, k);
-    if (kind_ != PreconditionerKind::Vertex) {
+    if (kind_ == PreconditionerKind::Full) {
       Z_ = factor_.solve(U_);
     } else {
       // Up to four columns in one solve, side by side in each vertex's row (the factor read once
@@ -150,7 +160,7 @@ bool Preconditioner::moved_beyond(const std::vector<double>& x, double distance)
 void Preconditioner::solve_base(const std::vector<double>& v, std::vector<double>& out) const {
   const int n = problem_.dimension();
   out.resize(n);
-  if (kind_ == PreconditionerKind::Vertex) {
+  if (kind_ != PreconditionerKind::Full) {
     // (K ⊗ I₃)⁻¹: the x, y, z components are three right-hand sides of K, solved together.
     factor_.solve_rows(v.data(), out.data(), n / 3);
   } else {
@@ -176,7 +186,7 @@ void Preconditioner::apply(const std::vector<double>& v, std::vector<double>& ou
 }
 
 void Preconditioner::apply(const Eigen::MatrixXd& V, Eigen::MatrixXd& out) const {
-  if (!ready_ || kind_ == PreconditionerKind::Vertex) {
+  if (!ready_ || kind_ != PreconditionerKind::Full) {
     out.resize(V.rows(), V.cols());
     std::vector<double> v(V.rows()), o;
     for (Eigen::Index j = 0; j < V.cols(); ++j) {

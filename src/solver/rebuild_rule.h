@@ -11,9 +11,18 @@ namespace rbc::solver {
 
 class RebuildRule {
  public:
-  /// `mean_length`: the mesh's mean edge length (µm), the scale of solver.precondition_move.
-  RebuildRule(const Options& o, double mean_length)
-      : every_(o.precondition_every), distance_(o.precondition_move * mean_length) {}
+  /// `mean_length`: the mesh's mean edge length (µm), the scale of solver.precondition_move;
+  /// `kind`: the preconditioner's, which a negative (auto) precondition_move follows.
+  RebuildRule(const Options& o, double mean_length, PreconditionerKind kind)
+      : every_(o.precondition_every), distance_(move(o, kind) * mean_length) {}
+
+  /// Auto: a hinge factor costs ~100 ms at 40 962 vertices, where 0.1 saved 0.8 s of 4.4 at level
+  /// 6 and 5 s of 35 at level 7 (src/solver/README.md, "Hinge"); the vertex one keeps every due
+  /// rebuild, since 0.1 cost the Table II kink scene 1.45× the evaluations.
+  static double move(const Options& o, PreconditionerKind kind) {
+    if (o.precondition_move >= 0) return o.precondition_move;
+    return kind == PreconditionerKind::Hinge ? 0.1 : 0.0;
+  }
 
   /// Whether to rebuild P before iteration `iter` at x: every solver.precondition_every iterations,
   /// unless no vertex has moved solver.precondition_move mean edge lengths since the last rebuild;

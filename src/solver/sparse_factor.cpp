@@ -114,24 +114,25 @@ struct SparseFactor::Impl {
     pattern = factor_pattern(static_cast<int>(A.ncol), static_cast<const int*>(A.p), static_cast<const int*>(A.i),
                              static_cast<const int*>(L->Perm));
     // Where each entry of the copy sits in L's blocks: column j of supernode s is the block's
-    // column j − super[s], whose rows are s's (sorted) row list, of which the copy keeps a sorted
-    // subset.
+    // column j − super[s], whose rows are s's row list. Each supernode's rows are looked up in a
+    // map from row to place (scanning the list for every column instead took 0.11 s at 40 962
+    // vertices with the hinge pattern, where the relaxed supernodes are tall and wide).
     const auto* super = static_cast<const int*>(L->super);
     const auto* pi = static_cast<const int*>(L->pi);
     const auto* px = static_cast<const int*>(L->px);
     const auto* rows = static_cast<const int*>(L->s);
     const std::vector<int>&sp = pattern.p, &si = pattern.i;
     source.resize(static_cast<std::size_t>(sp[L->n]));
+    std::vector<int> place(L->n, -1);
     for (std::size_t s = 0; s < L->nsuper; ++s) {
       const int nrow = pi[s + 1] - pi[s];
-      for (int j = super[s]; j < super[s + 1]; ++j) {
-        int r = j - super[s];  // the diagonal's place in the row list
+      for (int r = 0; r < nrow; ++r) place[rows[pi[s] + r]] = r;
+      for (int j = super[s]; j < super[s + 1]; ++j)
         for (int k = sp[j]; k < sp[j + 1]; ++k) {
-          while (r < nrow && rows[pi[s] + r] != si[k]) ++r;
-          if (r == nrow) return false;
+          const int r = place[si[k]];
+          if (r < j - super[s] || rows[pi[s] + r] != si[k]) return false;  // not in this supernode
           source[k] = static_cast<std::size_t>(px[s]) + static_cast<std::size_t>(j - super[s]) * nrow + r;
         }
-      }
     }
     values.resize(source.size());
     three = std::make_unique<TriangularSolve>(static_cast<int>(L->n), sp.data(), si.data(),

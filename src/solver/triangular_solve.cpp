@@ -15,7 +15,13 @@ namespace rbc::solver {
 // where it branches has children whose subtrees are cut into two groups of about equal entries.
 TriangularSolve::TriangularSolve(int n, const int* p, const int* i, const int* perm)
     : n_(n), p_(p), i_(i), perm_(perm), inv_diag_(n), separator_(n), second_(n) {
-  find_pairs();
+  split();
+  find_supernodes();
+}
+
+void TriangularSolve::split() {
+  const int n = n_;
+  const int *p = p_, *i = i_;
   std::vector<int> children(n, 0), first(n);  // first: the lowest column of each subtree
   for (int j = 0; j < n; ++j) first[j] = j;
   for (int j = 0; j < n; ++j)
@@ -42,94 +48,210 @@ TriangularSolve::TriangularSolve(int n, const int* p, const int* i, const int* p
     for (int k = p[j] + 1; k < p[j + 1]; ++k)
       if (i[k] < top && (j < cut) != (i[k] < cut)) return;
   separator_ = top, second_ = cut;
-  pair_[cut - 1] = pair_[top - 1] = 0;  // no pair across the halves or into the separator
 }
 
-// Column j pairs with j + 1 when j + 1 is its first row below the diagonal and the rest of
-// their patterns agree: a two-column supernode, whose rows below both are read once for both.
-void TriangularSolve::find_pairs() {
-  pair_.assign(n_, 0);
-  for (int j = 0; j + 1 < n_; ++j) {
-    const int a = p_[j], b = p_[j + 1], len = p_[j + 2] - b - 1;
-    if (b - a != len + 2 || i_[a + 1] != j + 1 || !std::equal(&i_[a + 2], &i_[a + 2] + len, &i_[b + 1])) continue;
-    pair_[j] = 1;
-    ++j;
+// Fundamental supernodes: column j + 1 joins j's supernode when it is j's first row below the
+// diagonal and the rest of their patterns agree. None spans the halves' or the separator's
+// boundary, and none is wider than kWidest columns, so that a supernode's right-hand sides fit
+// in the registers' neighbourhood (its accumulators are kWidest × W doubles on the stack).
+void TriangularSolve::find_supernodes() {
+  start_.assign(1, 0);
+  offset_.assign(1, 0);
+  second_node_ = separator_node_ = -1;
+  for (int j = 0; j < n_;) {
+    if (j == second_) second_node_ = static_cast<int>(start_.size()) - 1;
+    if (j == separator_) separator_node_ = static_cast<int>(start_.size()) - 1;
+    int k = 1;
+    for (; k < kWidest && j + k < n_ && j + k != second_ && j + k != separator_; ++k) {
+      const int q = j + k - 1, a = p_[q], b = p_[q + 1], len = p_[q + 2] - b - 1;
+      if (b - a != len + 2 || i_[a + 1] != q + 1 || !std::equal(&i_[a + 2], &i_[a + 2] + len, &i_[b + 1])) break;
+    }
+    const std::size_t rows = static_cast<std::size_t>(p_[j + 1] - p_[j]);
+    offset_.push_back(offset_.back() + rows * static_cast<std::size_t>(k));
+    start_.push_back(j += k);
+  }
+  const int nodes = static_cast<int>(start_.size()) - 1;
+  if (second_node_ < 0) second_node_ = nodes;
+  if (separator_node_ < 0) separator_node_ = nodes;
+  block_.assign(offset_.back(), 0.0);
+}
+
+// Column c0 + q of a supernode holds rows R[q…] of the first column's row list R.
+void TriangularSolve::set_values(const double* x) {
+  for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / x[p_[j]];
+  const int nodes = static_cast<int>(start_.size()) - 1;
+  for (int s = 0; s < nodes; ++s) {
+    const int c0 = start_[s], k = start_[s + 1] - c0, rows = p_[c0 + 1] - p_[c0];
+    double* block = block_.data() + offset_[s];
+    for (int q = 0; q < k; ++q) {
+      const double* column = x + p_[c0 + q];
+      for (int t = q; t < rows; ++t) block[static_cast<std::size_t>(t) * k + q] = column[t - q];
+    }
   }
 }
 
-void TriangularSolve::set_values(const double* x) {
-  value_ = x;
-  for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / x[p_[j]];
+namespace {
+
+// One supernode of K columns (K = 0: k, known only at run time, up to kWidest) and `rows` rows,
+// its block L row by row, its first column's row list R, its own rows' right-hand sides at a.
+// Written once for every width: a fixed K lets the compiler keep the supernode's right-hand
+// sides in registers, which the narrow supernodes, most of them, need.
+struct Node {
+  const double* L;
+  const int* R;
+  int rows, k;
+  const double* inv_diag;  // its columns'
+  double* a;
+};
+
+// L y = y: solve the supernode's triangle in place, then subtract from every row below it.
+template <int W, int K, class Target>
+void forward_node(const Node& n, Target target) {
+  const int k = K ? K : n.k;
+  double* a = n.a;
+  for (int q = 0; q < k; ++q) {
+    const double* l = n.L + static_cast<std::size_t>(q) * k;
+    for (int t = 0; t < q; ++t)
+      for (int c = 0; c < W; ++c) a[W * q + c] -= l[t] * a[W * t + c];
+    for (int c = 0; c < W; ++c) a[W * q + c] *= n.inv_diag[q];
+  }
+  int t = k;
+  if constexpr (K == 0) {
+    // A wide supernode's rows four at a time: each row's sum is one chain of additions, and four
+    // independent chains keep the adder busy (the order within each sum is the same).
+    for (; t + 4 <= n.rows; t += 4) {
+      const double* l = n.L + static_cast<std::size_t>(t) * k;
+      double sum[4][W] = {};
+      for (int q = 0; q < k; ++q)
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < W; ++c) sum[r][c] += l[r * k + q] * a[W * q + c];
+      for (int r = 0; r < 4; ++r) {
+        double* to = target(n.R[t + r]);
+        for (int c = 0; c < W; ++c) to[c] -= sum[r][c];
+      }
+    }
+  }
+  for (; t < n.rows; ++t) {
+    const double* l = n.L + static_cast<std::size_t>(t) * k;
+    double sum[W] = {};
+    for (int q = 0; q < k; ++q)
+      for (int c = 0; c < W; ++c) sum[c] += l[q] * a[W * q + c];
+    double* to = target(n.R[t]);
+    for (int c = 0; c < W; ++c) to[c] -= sum[c];
+  }
 }
 
-// L y = y over the columns [begin, end) for W right-hand sides (y row by row, W per row): what
-// they owe rows at or past the separator goes into `owed` (W per row) when given, else straight
-// into y. Each right-hand side's arithmetic is the same for every W.
+// Lᵀ x = y below a wide supernode, for its columns [q0, q0 + C): their accumulators stay in
+// registers while the rows stream past (each one's subtractions in row order, as for a narrow one).
+template <int W, int C>
+void gather_columns(const Node& n, const double* y, int q0, double* acc) {
+  double s[C][W];
+  for (int j = 0; j < C; ++j)
+    for (int c = 0; c < W; ++c) s[j][c] = acc[W * (q0 + j) + c];
+  for (int t = n.k; t < n.rows; ++t) {
+    const double* l = n.L + static_cast<std::size_t>(t) * n.k + q0;
+    const double* x = &y[W * n.R[t]];
+    for (int j = 0; j < C; ++j)
+      for (int c = 0; c < W; ++c) s[j][c] -= l[j] * x[c];
+  }
+  for (int j = 0; j < C; ++j)
+    for (int c = 0; c < W; ++c) acc[W * (q0 + j) + c] = s[j][c];
+}
+
+// Lᵀ x = y: gather from every row below the supernode, then solve its triangle backwards.
+template <int W, int K, int Widest>
+void backward_node(const Node& n, const double* y) {
+  const int k = K ? K : n.k;
+  double acc[(K ? K : Widest) * W];
+  double* a = n.a;
+  for (int q = 0; q < k; ++q)
+    for (int c = 0; c < W; ++c) acc[W * q + c] = a[W * q + c];
+  if constexpr (K == 0) {
+    int q = 0;
+    for (; q + 4 <= k; q += 4) gather_columns<W, 4>(n, y, q, acc);
+    for (; q < k; ++q) gather_columns<W, 1>(n, y, q, acc);
+  } else {
+    for (int t = k; t < n.rows; ++t) {
+      const double* l = n.L + static_cast<std::size_t>(t) * k;
+      const double* x = &y[W * n.R[t]];
+      // Each column's update a loop of its own over the lanes: so written, the compiler keeps
+      // the lanes of a narrow supernode's columns in vector registers.
+      for (int q = 0; q < k; ++q)
+        for (int c = 0; c < W; ++c) acc[W * q + c] -= l[q] * x[c];
+    }
+  }
+  for (int q = k - 1; q >= 0; --q) {
+    for (int t = q + 1; t < k; ++t) {
+      const double l = n.L[static_cast<std::size_t>(t) * k + q];
+      for (int c = 0; c < W; ++c) acc[W * q + c] -= l * a[W * t + c];
+    }
+    for (int c = 0; c < W; ++c) a[W * q + c] = acc[W * q + c] * n.inv_diag[q];
+  }
+}
+
+}  // namespace
+
+// L y = y over the supernodes [begin, end) for W right-hand sides (y row by row, W per row):
+// what they owe rows at or past the separator goes into `owed` (W per row) when given, else
+// straight into y. Each right-hand side's arithmetic is the same for every W.
 template <int W>
 void TriangularSolve::forward(int begin, int end, double* owed) const {
   double* y = y_.data();
-  const int split = owed ? separator_ : n_;
-  auto target = [&](int r) { return r < split ? &y[W * r] : &owed[W * (r - separator_)]; };
-  for (int j = begin; j < end; ++j) {
-    double* yj = &y[W * j];
-    const double d = inv_diag_[j];
-    double a[W];
-    for (int c = 0; c < W; ++c) a[c] = yj[c] * d, yj[c] = a[c];
-    if (!pair_[j]) {
-      for (int k = p_[j] + 1; k < p_[j + 1]; ++k) {
-        const double l = value_[k];
-        double* to = target(i_[k]);
-        for (int c = 0; c < W; ++c) to[c] -= l * a[c];
-      }
-      continue;
+  const int split = owed ? separator_ : n_, separator = separator_;
+  auto target = [=](int r) { return r < split ? &y[W * r] : &owed[W * (r - separator)]; };
+  auto node = [this, y](int s) {
+    const int c0 = start_[s];
+    return Node{block_.data() + offset_[s], i_ + p_[c0],           p_[c0 + 1] - p_[c0],
+                start_[s + 1] - c0,         inv_diag_.data() + c0, y + static_cast<std::size_t>(W) * c0};
+  };
+  for (int s = begin; s < end; ++s) {
+    const Node n = node(s);
+    switch (n.k) {
+      case 1:
+        forward_node<W, 1>(n, target);
+        break;
+      case 2:
+        forward_node<W, 2>(n, target);
+        break;
+      case 3:
+        forward_node<W, 3>(n, target);
+        break;
+      case 4:
+        forward_node<W, 4>(n, target);
+        break;
+      default:
+        forward_node<W, 0>(n, target);
     }
-    const double e = value_[p_[j] + 1], f = inv_diag_[j + 1];
-    double b[W];
-    for (int c = 0; c < W; ++c) b[c] = (yj[W + c] - e * a[c]) * f, yj[W + c] = b[c];
-    const int from_a = p_[j] + 2, from_b = p_[j + 1] + 1, len = p_[j + 2] - from_b;
-    for (int t = 0; t < len; ++t) {
-      const double la = value_[from_a + t], lb = value_[from_b + t];
-      double* to = target(i_[from_b + t]);
-      for (int c = 0; c < W; ++c) to[c] -= la * a[c] + lb * b[c];
-    }
-    ++j;
   }
 }
 
-// Lᵀ x = y over the columns [begin, end), from the last: each reads only rows below it. A pair
-// ends at its second column, so going down a pair is met there first.
+// Lᵀ x = y over the supernodes [begin, end), from the last: each reads only rows below it.
 template <int W>
 void TriangularSolve::backward(int begin, int end) const {
   double* y = y_.data();
-  for (int j = end - 1; j >= begin; --j) {
-    if (j > begin && pair_[j - 1]) {
-      const int from_a = p_[j - 1] + 2, from_b = p_[j] + 1, len = p_[j + 1] - from_b;
-      double a[W], b[W];
-      for (int c = 0; c < W; ++c) a[c] = y[W * (j - 1) + c], b[c] = y[W * j + c];
-      for (int t = 0; t < len; ++t) {
-        const double la = value_[from_a + t], lb = value_[from_b + t];
-        const double* x = &y[W * i_[from_b + t]];
-        // Each statement a loop of its own over the lanes: so grouped, the compiler keeps a's and
-        // b's lanes in vector registers (one loop for both made the width-3 apply 5 % slower).
-        for (int c = 0; c < W; ++c) a[c] -= la * x[c];
-        for (int c = 0; c < W; ++c) b[c] -= lb * x[c];
-      }
-      const double e = inv_diag_[j], g = value_[p_[j - 1] + 1], d = inv_diag_[j - 1];
-      for (int c = 0; c < W; ++c) b[c] *= e;
-      for (int c = 0; c < W; ++c) y[W * j + c] = b[c];
-      for (int c = 0; c < W; ++c) y[W * (j - 1) + c] = (a[c] - g * b[c]) * d;
-      --j;
-      continue;
+  auto node = [this, y](int s) {
+    const int c0 = start_[s];
+    return Node{block_.data() + offset_[s], i_ + p_[c0],           p_[c0 + 1] - p_[c0],
+                start_[s + 1] - c0,         inv_diag_.data() + c0, y + static_cast<std::size_t>(W) * c0};
+  };
+  for (int s = end - 1; s >= begin; --s) {
+    const Node n = node(s);
+    switch (n.k) {
+      case 1:
+        backward_node<W, 1, kWidest>(n, y);
+        break;
+      case 2:
+        backward_node<W, 2, kWidest>(n, y);
+        break;
+      case 3:
+        backward_node<W, 3, kWidest>(n, y);
+        break;
+      case 4:
+        backward_node<W, 4, kWidest>(n, y);
+        break;
+      default:
+        backward_node<W, 0, kWidest>(n, y);
     }
-    double s[W];
-    for (int c = 0; c < W; ++c) s[c] = y[W * j + c];
-    for (int k = p_[j] + 1; k < p_[j + 1]; ++k) {
-      const double l = value_[k];
-      const double* from = &y[W * i_[k]];
-      for (int c = 0; c < W; ++c) s[c] -= l * from[c];
-    }
-    const double d = inv_diag_[j];
-    for (int c = 0; c < W; ++c) y[W * j + c] = s[c] * d;
   }
 }
 
@@ -146,18 +268,21 @@ void TriangularSolve::solve_width(const double* b, double* x) const {
     parallel::for_each(2, on, [&](int half) {
       std::vector<double>& owed = owed_[half];
       owed.assign(W * static_cast<std::size_t>(n - separator_), 0.0);
-      forward<W>(half ? second_ : 0, half ? separator_ : second_, owed.data());
+      forward<W>(half ? second_node_ : 0, half ? separator_node_ : second_node_, owed.data());
     });
     for (std::size_t r = 0; r < owed_[0].size(); ++r) {
       double& to = y[W * static_cast<std::size_t>(separator_) + r];
       to = (to + owed_[0][r]) + owed_[1][r];
     }
-    forward<W>(separator_, n, nullptr);
-    backward<W>(separator_, n);
-    parallel::for_each(2, on, [&](int half) { backward<W>(half ? second_ : 0, half ? separator_ : second_); });
+    const int nodes = static_cast<int>(start_.size()) - 1;
+    forward<W>(separator_node_, nodes, nullptr);
+    backward<W>(separator_node_, nodes);
+    parallel::for_each(2, on,
+                       [&](int half) { backward<W>(half ? second_node_ : 0, half ? separator_node_ : second_node_); });
   } else {
-    forward<W>(0, n, nullptr);
-    backward<W>(0, n);
+    const int nodes = static_cast<int>(start_.size()) - 1;
+    forward<W>(0, nodes, nullptr);
+    backward<W>(0, nodes);
   }
   for (int k = 0; k < n; ++k)
     for (int c = 0; c < W; ++c) x[W * perm_[k] + c] = y[W * k + c];

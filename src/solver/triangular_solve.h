@@ -6,10 +6,12 @@
 // own, added after both in a fixed order) and the backward solve likewise after the separator.
 // The arithmetic is the same for one thread or two, so the result is bit for bit the same.
 //
-// Two-column supernodes are solved together, and the right-hand sides come row by row, as the
-// preconditioner holds them. The whole apply at level 6 (rbc_bench BM_PreconditionerApply):
-// 1.76 ms on two threads and 3.6 ms on one, against 4.1 ms with cholmod_solve2 on either
-// (src/solver/README.md).
+// The columns are taken in supernodes (runs of columns whose patterns nest: column j + 1 is the
+// first row below j's diagonal and has the rest of j's rows), each stored as a dense block row
+// by row, so that a row below a supernode is read, and its right-hand sides updated, once for all
+// the supernode's columns instead of once per column. The right-hand sides come row by row, as
+// the preconditioner holds them. The whole apply at level 6 (rbc_bench BM_PreconditionerApply):
+// src/solver/README.md.
 #include <vector>
 
 namespace rbc::solver {
@@ -33,21 +35,25 @@ class TriangularSolve {
   int second() const { return second_; }
 
  private:
-  void find_pairs();
+  static constexpr int kWidest = 16;
+  void split();
+  void find_supernodes();
   template <int W>
   void solve_width(const double* b, double* x) const;
   template <int W>
-  void forward(int begin, int end, double* owed) const;
+  void forward(int begin, int end, double* owed) const;  // supernodes [begin, end)
   template <int W>
   void backward(int begin, int end) const;
 
   int n_;
   const int *p_, *i_, *perm_;
-  const double* value_ = nullptr;  // L's entries (the diagonal's used only through inv_diag_)
-  std::vector<double> inv_diag_;   // 1/L_jj
-  std::vector<char> pair_;         // column j and j + 1 solved together (j the first)
-  int separator_, second_;
-  mutable std::vector<double> y_;  // P b, then the solution, `width` per row
+  std::vector<double> inv_diag_;      // 1/L_jj
+  std::vector<int> start_;            // supernode s holds columns [start_[s], start_[s + 1])
+  std::vector<std::size_t> offset_;   // where its block begins in block_
+  std::vector<double> block_;         // each supernode's rows × columns, row by row (zeros above the diagonal)
+  int separator_, second_;            // columns
+  int separator_node_, second_node_;  // the supernodes that begin there
+  mutable std::vector<double> y_;     // P b, then the solution, `width` per row
   mutable std::vector<double> owed_[2];
 };
 

@@ -132,18 +132,18 @@ void terms(benchmark::internal::Benchmark* b) {
 
 // A rebuild as the solver repeats it: the pattern's analysis, once per run, is done before the
 // clock starts (timed with it, the level-6 figure was the analysis, its only iteration).
-// Args: level, kind (0 vertex, 1 full).
-void BM_PreconditionerBuild(benchmark::State& state) {
+// Args: level, kind (0 vertex, 1 full); BM_HingeBuild: level.
+void build(benchmark::State& state, solver::PreconditionerKind kind) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
-  Preconditioned p(c, state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
+  Preconditioned p(c, kind);
   p.P.rebuild(c.x);
   for (auto _ : state) benchmark::DoNotOptimize(p.P.rebuild(c.x));
   per_vertex(state, c.sfs.mesh.num_vertices());
 }
 
-void BM_PreconditionerApply(benchmark::State& state) {
+void apply(benchmark::State& state, solver::PreconditionerKind kind) {
   const Case& c = case_at(static_cast<int>(state.range(0)));
-  Preconditioned p(c, solver::PreconditionerKind::Vertex);
+  Preconditioned p(c, kind);
   p.P.rebuild(c.x);
   std::vector<double> v(c.x), out;
   for (auto _ : state) {
@@ -151,6 +151,21 @@ void BM_PreconditionerApply(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   per_vertex(state, c.sfs.mesh.num_vertices());
+}
+
+void BM_PreconditionerBuild(benchmark::State& state) {
+  build(state, state.range(1) ? solver::PreconditionerKind::Full : solver::PreconditionerKind::Vertex);
+}
+void BM_PreconditionerApply(benchmark::State& state) {
+  apply(state, solver::PreconditionerKind::Vertex);
+}
+// The hinge kind (the vertex matrix with the hinges' wing couplings), which auto takes from
+// 20 000 vertices.
+void BM_HingeBuild(benchmark::State& state) {
+  build(state, solver::PreconditionerKind::Hinge);
+}
+void BM_HingeApply(benchmark::State& state) {
+  apply(state, solver::PreconditionerKind::Hinge);
 }
 
 // The vertex preconditioner's factorisation alone, of the matrix a rebuild at the benchmark state
@@ -208,5 +223,7 @@ BENCHMARK(BM_PreconditionerBuild)
     ->Args({6, 1})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PreconditionerApply)->ArgName("level")->DenseRange(3, 6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HingeBuild)->ArgName("level")->DenseRange(4, 7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HingeApply)->ArgName("level")->DenseRange(4, 7)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
