@@ -12,6 +12,7 @@
 // the supernode's columns instead of once per column. The right-hand sides come row by row, as
 // the preconditioner holds them. The whole apply at level 6 (rbc_bench BM_PreconditionerApply):
 // src/solver/README.md.
+#include <cstddef>
 #include <vector>
 
 namespace rbc::solver {
@@ -22,7 +23,8 @@ class TriangularSolve {
   /// diagonal first, as a Cholesky factor's) and the permutation P (row k of P b is b[perm[k]]).
   /// The arrays are the factor's own, not copied: they must outlive this object.
   TriangularSolve(int n, const int* p, const int* i, const int* perm);
-  /// L's values in the pattern's order (after each factorisation; not copied either).
+  /// L's values in the pattern's order (after each factorisation), copied into the supernodes'
+  /// blocks.
   void set_values(const double* x);
   /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with `width` columns of n stored row by row (b[width·r + c]: a
   /// vertex's x, y, z together, for one vector or for up to four side by side); x likewise.
@@ -35,6 +37,8 @@ class TriangularSolve {
   int second() const { return second_; }
 
  private:
+  // Supernodes wider than this are cut: the hinge apply at level 6 took 4.1–4.8 ms with 16, 4.2
+  // with 32 or 64 and 6.1 with 4 (two threads), and a wide one's accumulators sit on the stack.
   static constexpr int kWidest = 16;
   void split();
   void find_supernodes();
