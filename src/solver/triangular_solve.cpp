@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "util/parallel.h"
 
@@ -90,13 +91,12 @@ void TriangularSolve::set_values(const double* x) {
   }
 }
 
-namespace {
-
-// One supernode of K columns (K = 0: k, known only at run time, up to kWidest) and `rows` rows,
-// its block L row by row, its first column's row list R, its own rows' right-hand sides at a.
-// Written once for every width: a fixed K lets the compiler keep the supernode's right-hand
-// sides in registers, which the narrow supernodes, most of them, need.
-struct Node {
+// One supernode: its block L row by row, its first column's row list R, its `rows` rows and k
+// columns, and its own rows' right-hand sides at a. The kernels below take it with K = k as a
+// constant where they are specialised (K = 0: k known only at run time, up to kWidest): a fixed K
+// lets the compiler keep the supernode's right-hand sides in registers, which the narrow
+// supernodes, most of them, need.
+struct TriangularSolve::Node {
   const double* L;
   const int* R;
   int rows, k;
@@ -104,8 +104,34 @@ struct Node {
   double* a;
 };
 
+TriangularSolve::Node TriangularSolve::node(int s, double* y, int width) const {
+  const int c0 = start_[s];
+  return Node{block_.data() + offset_[s], i_ + p_[c0],           p_[c0 + 1] - p_[c0],
+              start_[s + 1] - c0,         inv_diag_.data() + c0, y + static_cast<std::size_t>(width) * c0};
+}
+
+namespace {
+
+// f(K) with K the supernode width k as a constant where a kernel is specialised for it (1–4),
+// else 0.
+template <class F>
+void with_width(int k, F&& f) {
+  switch (k) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+
 // L y = y: solve the supernode's triangle in place, then subtract from every row below it.
-template <int W, int K, class Target>
+template <int W, int K, class Node, class Target>
 void forward_node(const Node& n, Target target) {
   const int k = K ? K : n.k;
   double* a = n.a;
@@ -143,7 +169,7 @@ void forward_node(const Node& n, Target target) {
 
 // Lᵀ x = y below a wide supernode, for its columns [q0, q0 + C): their accumulators stay in
 // registers while the rows stream past (each one's subtractions in row order, as for a narrow one).
-template <int W, int C>
+template <int W, int C, class Node>
 void gather_columns(const Node& n, const double* y, int q0, double* acc) {
   double s[C][W];
   for (int j = 0; j < C; ++j)
@@ -159,7 +185,7 @@ void gather_columns(const Node& n, const double* y, int q0, double* acc) {
 }
 
 // Lᵀ x = y: gather from every row below the supernode, then solve its triangle backwards.
-template <int W, int K, int Widest>
+template <int W, int K, int Widest, class Node>
 void backward_node(const Node& n, const double* y) {
   const int k = K ? K : n.k;
   double acc[(K ? K : Widest) * W];
@@ -199,29 +225,9 @@ void TriangularSolve::forward(int begin, int end, double* owed) const {
   double* y = y_.data();
   const int split = owed ? separator_ : n_, separator = separator_;
   auto target = [=](int r) { return r < split ? &y[W * r] : &owed[W * (r - separator)]; };
-  auto node = [this, y](int s) {
-    const int c0 = start_[s];
-    return Node{block_.data() + offset_[s], i_ + p_[c0],           p_[c0 + 1] - p_[c0],
-                start_[s + 1] - c0,         inv_diag_.data() + c0, y + static_cast<std::size_t>(W) * c0};
-  };
   for (int s = begin; s < end; ++s) {
-    const Node n = node(s);
-    switch (n.k) {
-      case 1:
-        forward_node<W, 1>(n, target);
-        break;
-      case 2:
-        forward_node<W, 2>(n, target);
-        break;
-      case 3:
-        forward_node<W, 3>(n, target);
-        break;
-      case 4:
-        forward_node<W, 4>(n, target);
-        break;
-      default:
-        forward_node<W, 0>(n, target);
-    }
+    const Node n = node(s, y, W);
+    with_width(n.k, [&](auto K) { forward_node<W, decltype(K)::value>(n, target); });
   }
 }
 
@@ -229,29 +235,9 @@ void TriangularSolve::forward(int begin, int end, double* owed) const {
 template <int W>
 void TriangularSolve::backward(int begin, int end) const {
   double* y = y_.data();
-  auto node = [this, y](int s) {
-    const int c0 = start_[s];
-    return Node{block_.data() + offset_[s], i_ + p_[c0],           p_[c0 + 1] - p_[c0],
-                start_[s + 1] - c0,         inv_diag_.data() + c0, y + static_cast<std::size_t>(W) * c0};
-  };
   for (int s = end - 1; s >= begin; --s) {
-    const Node n = node(s);
-    switch (n.k) {
-      case 1:
-        backward_node<W, 1, kWidest>(n, y);
-        break;
-      case 2:
-        backward_node<W, 2, kWidest>(n, y);
-        break;
-      case 3:
-        backward_node<W, 3, kWidest>(n, y);
-        break;
-      case 4:
-        backward_node<W, 4, kWidest>(n, y);
-        break;
-      default:
-        backward_node<W, 0, kWidest>(n, y);
-    }
+    const Node n = node(s, y, W);
+    with_width(n.k, [&](auto K) { backward_node<W, decltype(K)::value, kWidest>(n, y); });
   }
 }
 

@@ -40,8 +40,10 @@ class TriangularSolve {
   // Supernodes wider than this are cut: the hinge apply at level 6 took 4.1–4.8 ms with 16, 4.2
   // with 32 or 64 and 6.1 with 4 (two threads), and a wide one's accumulators sit on the stack.
   static constexpr int kWidest = 16;
+  struct Node;
   void split();
   void find_supernodes();
+  Node node(int s, double* y, int width) const;  // supernode s, its right-hand sides in y
   template <int W>
   void solve_width(const double* b, double* x) const;
   template <int W>
