@@ -262,6 +262,25 @@ TEST(Solvers, AllFourStretchTheSmallDiscocyteAlike) {
     EXPECT_NEAR(axial[k] / axial[0], 1, 5e-3) << solver::method_name(methods[k]);
 }
 
+// The hinge preconditioner (auto's choice from 20 000 vertices), asked for at level 4: the same
+// discocyte as the vertex one, in fewer evaluations (131 against 148; at level 3 it takes more,
+// 129 against 117: what it keeps matters more on finer meshes), and each run's result names the
+// preconditioner it used (auto resolved).
+TEST(Solvers, TheHingePreconditionerReachesTheVertexOnesDiscocyte) {
+  const std::vector<std::string> level4 = {"mesh.level=4"};
+  const Solved vertex = solve(level4, solver::Method::Lbfgs);
+  std::vector<std::string> hinge_scene = level4;
+  hinge_scene.push_back("solver.preconditioner=\"hinge\"");
+  const Solved hinge = solve(hinge_scene, solver::Method::Lbfgs);
+  ASSERT_TRUE(vertex.r.converged) << vertex.r.stop_reason;
+  ASSERT_TRUE(hinge.r.converged) << hinge.r.stop_reason << " " << hinge.r.message;
+  EXPECT_EQ(vertex.r.preconditioner, solver::PreconditionerKind::Vertex);
+  EXPECT_EQ(hinge.r.preconditioner, solver::PreconditionerKind::Hinge);
+  expect_same_observables(vertex, hinge);
+  EXPECT_LT(hinge.r.evaluations, vertex.r.evaluations);
+  expect_energy_never_rises(hinge.r);
+}
+
 TEST(Solvers, LbfgsFromASphereReachesTheSameDiscocyte) {
   // A start far from the stress-free reference approaches its targets in stages (solver/target_staging.h); without
   // them the exact sphere buckles along the wrong axis and stalls in a sheared disc.

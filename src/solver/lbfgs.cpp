@@ -91,6 +91,7 @@ Result lbfgs(Problem& problem, const Options& o, const Hooks& hooks, Monitor& mo
   }
   energy::Evaluation e = problem.evaluate(x, g);
   Preconditioner P(problem, o.sigma, o.preconditioner);
+  r.preconditioner = P.kind();
   P.rebuild(x);
   r.factorizations = 1;
   // No step moves a vertex by more than half a mean edge: far from equilibrium the Gauss–Newton

@@ -30,6 +30,7 @@ Result newton_cg(Problem& problem, const Options& o, const Hooks& hooks, Monitor
   }
   energy::Evaluation e = problem.evaluate(x, g);
   Preconditioner P(problem, o.sigma, o.preconditioner);
+  r.preconditioner = P.kind();
   P.rebuild(x);
   r.factorizations = 1;
   const double lbar = problem.mean_length(x), max_step = kStepCap * lbar;

@@ -74,6 +74,12 @@ inline std::string_view method_name(Method m) {
   return "?";
 }
 
+inline std::string_view preconditioner_name(PreconditionerKind k) {
+  for (const auto& [name, value] : kPreconditionerNames)
+    if (value == k) return name;
+  return "?";
+}
+
 /// The method called `name`, or none.
 inline std::optional<Method> method_named(std::string_view name) {
   for (const auto& [word, value] : kMethodNames)

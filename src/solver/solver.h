@@ -99,6 +99,8 @@ struct Result {
   std::string stop_reason;  // gradient | max_evaluations | t_max | interrupted | line_search | solver_error
   long iterations = 0, evaluations = 0;
   int factorizations = 0;
+  // lbfgs, newton: the preconditioner of the last solve (auto resolved); Auto where none was used.
+  PreconditionerKind preconditioner = PreconditionerKind::Auto;
   int line_search_restarts = 0;  // lbfgs: failed line searches retried afresh (lbfgs.cpp)
   double wall_time = 0, energy = 0, gnorm_inf = 0;
   std::vector<double> per_term;
