@@ -142,39 +142,40 @@ nlohmann::json summary_json(const config::Scene& s, energy::Model& model, const 
   nlohmann::json energy = {{"total", finite_or_null(r.energy)}};
   for (std::size_t i = 0; i < model.terms().size(); ++i)
     energy[model.terms()[i]->name()] = finite_or_null(r.per_term.at(i));
-  nlohmann::json out = {
-      {"rbcshape", version()},
-      {"units",
-       "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, force "
-       "ε/µm (1 pN = 241.43 ε/µm)"},
-      {"scene", s.source},
-      {"name", s.name},
-      {"solver", solver::method_name(r.method)},
-      {"constrained", r.constrained},
-      {"vertices", model.mesh().num_vertices()},
-      {"converged", r.converged},
-      {"stop_reason", r.stop_reason},
-      {"message", r.message},
-      {"iterations", r.iterations},
-      {"evaluations", r.evaluations},
-      {"factorizations", r.factorizations},
-      {"preconditioner",
-       r.preconditioner == solver::PreconditionerKind::Auto ? "none" : solver::preconditioner_name(r.preconditioner)},
-      {"line_search_restarts", r.line_search_restarts},
-      {"wall_time_s", r.wall_time},
-      {"threads", {{"count", threads::chosen().threads}, {"reason", threads::chosen().reason}}},
-      {"residuals",
-       {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
-        {"gtol", s.solver.gtol},
-        {"relative_change_global", r.e_global},
-        {"relative_change_local", r.e_local}}},
-      {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
-      {"pinned_edges", geometry::flat_hinges(g)},  // docs/model.md §6: edges stuck on the |θ| kink
-      // Without terms.contact deep cups and tubes may pass through themselves.
-      {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
-      {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
-      {"energy", energy},
-      {"measures", measures_json(m)}};
+  // lbfgs and newton name the preconditioner they used; the other methods use none.
+  const std::string_view preconditioner =
+      r.preconditioner == solver::PreconditionerKind::Auto ? "none" : solver::preconditioner_name(r.preconditioner);
+  nlohmann::json out = {{"rbcshape", version()},
+                        {"units",
+                         "simulation: length µm, area µm², volume µm³, energy ε = 4.142e-21 J, gradient ε/µm, force "
+                         "ε/µm (1 pN = 241.43 ε/µm)"},
+                        {"scene", s.source},
+                        {"name", s.name},
+                        {"solver", solver::method_name(r.method)},
+                        {"constrained", r.constrained},
+                        {"vertices", model.mesh().num_vertices()},
+                        {"converged", r.converged},
+                        {"stop_reason", r.stop_reason},
+                        {"message", r.message},
+                        {"iterations", r.iterations},
+                        {"evaluations", r.evaluations},
+                        {"factorizations", r.factorizations},
+                        {"preconditioner", preconditioner},
+                        {"line_search_restarts", r.line_search_restarts},
+                        {"wall_time_s", r.wall_time},
+                        {"threads", {{"count", threads::chosen().threads}, {"reason", threads::chosen().reason}}},
+                        {"residuals",
+                         {{"gradient_inf_norm", finite_or_null(r.gnorm_inf)},
+                          {"gtol", s.solver.gtol},
+                          {"relative_change_global", r.e_global},
+                          {"relative_change_local", r.e_local}}},
+                        {"worst_limit", {{"fraction", r.worst_limit_fraction}, {"term", r.worst_limit_term}}},
+                        {"pinned_edges", geometry::flat_hinges(g)},  // docs/model.md §6: edges stuck on the |θ| kink
+                        // Without terms.contact deep cups and tubes may pass through themselves.
+                        {"self_intersections", mesh::count_self_intersections(model.mesh(), r.x)},
+                        {"shape", shape_json(analysis::classify_shape(model.mesh(), r.x))},
+                        {"energy", energy},
+                        {"measures", measures_json(m)}};
   if (s.model.on(energy::Property::Load)) out["load"] = load_json(model, g);
   const mesh::MeshQuality q = mesh::mesh_quality(model.mesh(), r.x);
   out["mesh_quality"] = {{"min_angle_deg", q.min_angle}, {"max_angle_deg", q.max_angle}, {"worst_face", q.worst_face}};

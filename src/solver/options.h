@@ -30,9 +30,8 @@ struct Options {
   int memory = 10;                // L-BFGS curvature pairs
   long checkpoint_every = 10000;  // iterations (verlet: steps) between checkpoints; 0: only the final one
   int precondition_every = 20;    // iterations between preconditioner rebuilds
-  double precondition_move =
-      -1;              // a due rebuild waits until a vertex has moved this many mean edge lengths (< 0: auto)
-  double sigma = 1.0;  // ε/µm²: shift of the Gauss–Newton preconditioner
+  double precondition_move = -1;  // mean edge lengths a vertex moves before a due rebuild (< 0: auto)
+  double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
   PreconditionerKind preconditioner = PreconditionerKind::Auto;
   bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
   bool ipopt_warm_start = true;      // ipopt: start from the L-BFGS penalty equilibrium

@@ -6,7 +6,6 @@
 #include "solver/lbfgs.h"
 #include "solver/newton_cg.h"
 #include "solver/nlopt_lbfgs.h"
-#include "solver/preconditioner.h"
 #include "solver/regularisation.h"
 #include "solver/saddle_escape.h"
 #include "solver/target_staging.h"
@@ -73,14 +72,14 @@ Result solve_once(energy::Model& continued, const std::vector<double>& x0, const
           r = lbfgs(problem, o, hooks, mon);
         }
       }
-      if (r.stop_reason == "stalled" && o.preconditioner != PreconditionerKind::Full &&
+      if (r.stop_reason == "stalled" && r.preconditioner != PreconditionerKind::Full &&
           !stopped_at_kink(problem, o, r)) {
         // The vertex preconditioner drops the bending hinges' 2-ring couplings and the blocks'
-        // anisotropy (the hinge one the anisotropy); where that leaves the iteration crawling (the level-3 kb = 9600
-        // case: a stall at 1416 evaluations, 5.5 ε above the minimum, that rounding alone can bring or take away), it
-        // goes on from the stalled point with the full Gauss–Newton matrix.
-        const bool hinge = resolve(o.preconditioner, problem.mesh().num_vertices()) == PreconditionerKind::Hinge;
-        note += std::string("stalled with the ") + (hinge ? "hinge" : "vertex") + " preconditioner after " +
+        // anisotropy, the hinge one the anisotropy; where that leaves the iteration crawling (the
+        // level-3 kb = 9600 case: a stall at 1416 evaluations, 5.5 ε above the minimum, that
+        // rounding alone can bring or take away), it goes on from the stalled point with the full
+        // Gauss–Newton matrix.
+        note += "stalled with the " + std::string(preconditioner_name(r.preconditioner)) + " preconditioner after " +
                 std::to_string(problem.evaluations()) + " evaluations; continued with the full one; ";
         Options full = o;
         full.preconditioner = PreconditionerKind::Full;

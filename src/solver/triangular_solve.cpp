@@ -60,8 +60,8 @@ void TriangularSolve::find_supernodes() {
   offset_.assign(1, 0);
   second_node_ = separator_node_ = -1;
   for (int j = 0; j < n_;) {
-    if (j == second_) second_node_ = static_cast<int>(start_.size()) - 1;
-    if (j == separator_) separator_node_ = static_cast<int>(start_.size()) - 1;
+    if (j == second_) second_node_ = nodes();
+    if (j == separator_) separator_node_ = nodes();
     int k = 1;
     for (; k < kWidest && j + k < n_ && j + k != second_ && j + k != separator_; ++k) {
       const int q = j + k - 1, a = p_[q], b = p_[q + 1], len = p_[q + 2] - b - 1;
@@ -71,17 +71,15 @@ void TriangularSolve::find_supernodes() {
     offset_.push_back(offset_.back() + rows * static_cast<std::size_t>(k));
     start_.push_back(j += k);
   }
-  const int nodes = static_cast<int>(start_.size()) - 1;
-  if (second_node_ < 0) second_node_ = nodes;
-  if (separator_node_ < 0) separator_node_ = nodes;
+  if (second_node_ < 0) second_node_ = nodes();
+  if (separator_node_ < 0) separator_node_ = nodes();
   block_.assign(offset_.back(), 0.0);
 }
 
 // Column c0 + q of a supernode holds rows R[q…] of the first column's row list R.
 void TriangularSolve::set_values(const double* x) {
   for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / x[p_[j]];
-  const int nodes = static_cast<int>(start_.size()) - 1;
-  for (int s = 0; s < nodes; ++s) {
+  for (int s = 0; s < nodes(); ++s) {
     const int c0 = start_[s], k = start_[s + 1] - c0, rows = p_[c0 + 1] - p_[c0];
     double* block = block_.data() + offset_[s];
     for (int q = 0; q < k; ++q) {
@@ -260,15 +258,13 @@ void TriangularSolve::solve_width(const double* b, double* x) const {
       double& to = y[W * static_cast<std::size_t>(separator_) + r];
       to = (to + owed_[0][r]) + owed_[1][r];
     }
-    const int nodes = static_cast<int>(start_.size()) - 1;
-    forward<W>(separator_node_, nodes, nullptr);
-    backward<W>(separator_node_, nodes);
+    forward<W>(separator_node_, nodes(), nullptr);
+    backward<W>(separator_node_, nodes());
     parallel::for_each(2, on,
                        [&](int half) { backward<W>(half ? second_node_ : 0, half ? separator_node_ : second_node_); });
   } else {
-    const int nodes = static_cast<int>(start_.size()) - 1;
-    forward<W>(0, nodes, nullptr);
-    backward<W>(0, nodes);
+    forward<W>(0, nodes(), nullptr);
+    backward<W>(0, nodes());
   }
   for (int k = 0; k < n; ++k)
     for (int c = 0; c < W; ++c) x[W * perm_[k] + c] = y[W * k + c];

@@ -44,6 +44,7 @@ class TriangularSolve {
   void split();
   void find_supernodes();
   Node node(int s, double* y, int width) const;  // supernode s, its right-hand sides in y
+  int nodes() const { return static_cast<int>(start_.size()) - 1; }
   template <int W>
   void solve_width(const double* b, double* x) const;
   template <int W>
