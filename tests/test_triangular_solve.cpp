@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -151,6 +152,26 @@ TEST(TriangularSolve, SeveralVectorsSideBySideGiveEachOnesOwnBits) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("width 4"), std::string::npos) << e.what();
   }
+}
+
+// Values read in place through a map (the pattern's value k at x[at[k]], as from CHOLMOD's
+// padded supernodes) give the solves of the same values in the pattern's order, bit for bit.
+TEST(TriangularSolve, ValuesReadThroughAMapGiveTheSameSolves) {
+  const int n = kGridW * kGridH;
+  const std::vector<int> perm = dissected_grid_order();
+  const Factor f = factor_of(grid_matrix(kGridW, kGridH), perm);
+  const std::size_t nnz = f.x.size();
+  // Elsewhere: in reverse order, each value behind a padding entry that must not be read.
+  std::vector<double> elsewhere(2 * nnz + 1, std::nan(""));
+  std::vector<std::uint32_t> at(nnz);
+  for (std::size_t k = 0; k < nnz; ++k) at[k] = static_cast<std::uint32_t>(2 * (nnz - k)), elsewhere[at[k]] = f.x[k];
+  solver::TriangularSolve direct(n, f.p.data(), f.i.data(), perm.data()), mapped(n, f.p.data(), f.i.data(), perm.data());
+  direct.set_values(f.x.data());
+  mapped.set_values(elsewhere.data(), at.data());
+  const Rows b = right_hand_sides(n);
+  const Rows x = solve_on(2, direct, b), y = solve_on(2, mapped, b);
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_EQ((x - y).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // A matrix whose factor in this order offers no split: solved serially, and right.

@@ -1,6 +1,8 @@
 #include "solver/sparse_factor.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -95,22 +97,23 @@ struct SparseFactor::Impl {
   // true one, found once by a symbolic factorisation (factor_pattern.h; the whole copy, pattern,
   // map and solve set up, took 46 ms at 40 962 vertices, where copying the factor, converting it to
   // simplicial and pruning the copy with cholmod_resymbol took 150 ms); later factorisations only
-  // gather its values from L's blocks, at
-  // `source` (no allocation, no page faults: the level-4 run took 25 % longer when the copy was
-  // made afresh each time).
+  // gather its values from L's blocks, at `source`, straight into the solves' supernodes (no
+  // allocation, no page faults: the level-4 run took 25 % longer when the copy was made afresh
+  // each time; and no copy in the pattern's order between, which at 40 962 vertices with the hinge
+  // pattern was 36 MB more to touch first and 36 MB more written and read at each rebuild).
   bool compact_storage = false;  // asked for Storage::Compact
   bool compact = false;          // ... and factorised supernodally, so solved from the copy
   FactorPattern pattern;
-  std::vector<double> values;       // the copy's, in pattern's order
-  std::vector<std::size_t> source;  // the copy's value k is L's value source[k]
+  std::vector<std::uint32_t> source;  // the pattern's value k is L's value source[k]
   // The copy's solves with three columns stored row by row (solve_rows: the vertex
   // preconditioner's x, y, z), on two threads (triangular_solve.h); the column-major solves go to
   // cholmod_solve2 with L.
   std::unique_ptr<TriangularSolve> three;
 
   // False if some entry of the pattern is not in L's blocks (it always is: a supernode's rows
-  // are the union of its columns').
+  // are the union of its columns'), or if L's blocks outgrow 32-bit places (4 G entries, 32 GB).
   bool make_compact_copy(const cholmod_sparse& A) {
+    if (L->xsize > std::numeric_limits<std::uint32_t>::max()) return false;
     pattern = factor_pattern(static_cast<int>(A.ncol), static_cast<const int*>(A.p), static_cast<const int*>(A.i),
                              static_cast<const int*>(L->Perm));
     // Where each entry of the copy sits in L's blocks: column j of supernode s is the block's
@@ -131,18 +134,15 @@ struct SparseFactor::Impl {
         for (int k = sp[j]; k < sp[j + 1]; ++k) {
           const int r = place[si[k]];
           if (r < j - super[s] || rows[pi[s] + r] != si[k]) return false;  // not in this supernode
-          source[k] = static_cast<std::size_t>(px[s]) + static_cast<std::size_t>(j - super[s]) * nrow + r;
+          source[k] = static_cast<std::uint32_t>(px[s] + static_cast<std::size_t>(j - super[s]) * nrow + r);
         }
     }
-    values.resize(source.size());
     three = std::make_unique<TriangularSolve>(static_cast<int>(L->n), sp.data(), si.data(),
                                               static_cast<const int*>(L->Perm));
     return true;
   }
   void gather_compact_values() {
-    const auto* from = static_cast<const double*>(L->x);
-    for (std::size_t k = 0; k < source.size(); ++k) values[k] = from[source[k]];
-    three->set_values(values.data());
+    three->set_values(static_cast<const double*>(L->x), source.data());
   }
   // cholmod_solve2's solution and workspace, kept from one solve to the next: cholmod_solve
   // allocates them afresh each time, and at 40 962 vertices the fresh pages of those 3 MB were most

@@ -77,14 +77,15 @@ void TriangularSolve::find_supernodes() {
 }
 
 // Column c0 + q of a supernode holds rows R[q…] of the first column's row list R.
-void TriangularSolve::set_values(const double* x) {
-  for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / x[p_[j]];
+void TriangularSolve::set_values(const double* x, const std::uint32_t* at) {
+  const auto value = [=](int k) { return at ? x[at[k]] : x[k]; };
+  for (int j = 0; j < n_; ++j) inv_diag_[j] = 1.0 / value(p_[j]);
   for (int s = 0; s < nodes(); ++s) {
     const int c0 = start_[s], k = start_[s + 1] - c0, rows = p_[c0 + 1] - p_[c0];
     double* block = block_.data() + offset_[s];
     for (int q = 0; q < k; ++q) {
-      const double* column = x + p_[c0 + q];
-      for (int t = q; t < rows; ++t) block[static_cast<std::size_t>(t) * k + q] = column[t - q];
+      const int column = p_[c0 + q];
+      for (int t = q; t < rows; ++t) block[static_cast<std::size_t>(t) * k + q] = value(column + t - q);
     }
   }
 }

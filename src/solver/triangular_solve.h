@@ -13,6 +13,7 @@
 // the preconditioner holds them. The whole apply at level 6 (rbc_bench BM_PreconditionerApply):
 // src/solver/README.md.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace rbc::solver {
@@ -23,9 +24,10 @@ class TriangularSolve {
   /// diagonal first, as a Cholesky factor's) and the permutation P (row k of P b is b[perm[k]]).
   /// The arrays are the factor's own, not copied: they must outlive this object.
   TriangularSolve(int n, const int* p, const int* i, const int* perm);
-  /// L's values in the pattern's order (after each factorisation), copied into the supernodes'
-  /// blocks.
-  void set_values(const double* x);
+  /// L's values (after each factorisation), copied into the supernodes' blocks: the pattern's
+  /// value k is x[at[k]], or x[k] without `at` (a factor stored elsewhere is read in place, with
+  /// no copy of its own in the pattern's order).
+  void set_values(const double* x, const std::uint32_t* at = nullptr);
   /// x = Pᵀ (L Lᵀ)⁻¹ P b for b with `width` columns of n stored row by row (b[width·r + c]: a
   /// vertex's x, y, z together, for one vector or for up to four side by side); x likewise.
   /// Widths 3, 6, 9 and 12; each column's result is the same bits whatever the width, and the
