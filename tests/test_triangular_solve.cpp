@@ -165,7 +165,8 @@ TEST(TriangularSolve, ValuesReadThroughAMapGiveTheSameSolves) {
   std::vector<double> elsewhere(2 * nnz + 1, std::nan(""));
   std::vector<std::uint32_t> at(nnz);
   for (std::size_t k = 0; k < nnz; ++k) at[k] = static_cast<std::uint32_t>(2 * (nnz - k)), elsewhere[at[k]] = f.x[k];
-  solver::TriangularSolve direct(n, f.p.data(), f.i.data(), perm.data()), mapped(n, f.p.data(), f.i.data(), perm.data());
+  solver::TriangularSolve direct(n, f.p.data(), f.i.data(), perm.data()),
+      mapped(n, f.p.data(), f.i.data(), perm.data());
   direct.set_values(f.x.data());
   mapped.set_values(elsewhere.data(), at.data());
   const Rows b = right_hand_sides(n);

@@ -141,9 +141,7 @@ struct SparseFactor::Impl {
                                               static_cast<const int*>(L->Perm));
     return true;
   }
-  void gather_compact_values() {
-    three->set_values(static_cast<const double*>(L->x), source.data());
-  }
+  void gather_compact_values() { three->set_values(static_cast<const double*>(L->x), source.data()); }
   // cholmod_solve2's solution and workspace, kept from one solve to the next: cholmod_solve
   // allocates them afresh each time, and at 40 962 vertices the fresh pages of those 3 MB were most
   // of a 9 ms preconditioner application (first touches cost ~12 µs a page on the benchmark
