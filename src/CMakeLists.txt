@@ -33,8 +33,9 @@ add_library(rbc_core STATIC
   ${RBC_VERSION_SOURCE}
 )
 add_dependencies(rbc_core rbc_git_describe)
-# The hot loops: the geometry's (geometry.cpp) and the barrier law's (barrier_integral.cpp,
-# law.cpp: Φ and its force for a batch of elements). Their square roots never see a negative
+# The hot loops: the geometry's (geometry.cpp), the barrier law's (barrier_integral.cpp,
+# law.cpp: Φ and its force for a batch of elements) and the preconditioner's solves
+# (triangular_solve.cpp: a factor row's columns in lanes). Their square roots never see a negative
 # argument and nothing reads errno after them: without errno they need no branch, and the stages
 # of the update run in SIMD lanes. RBC_SIMD widens those lanes from two (SSE2) to four (avx2) or
 # eight (avx512), with the same results bit for bit: nothing is contracted into FMA (AVX-512 has
@@ -46,7 +47,7 @@ if(RBC_SIMD_LEVEL STREQUAL "avx512")
 elseif(RBC_SIMD_LEVEL STREQUAL "avx2")
   list(APPEND simd_options -mavx2)
 endif()
-set_source_files_properties(geometry/geometry.cpp energy/barrier_integral.cpp energy/law.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(geometry/geometry.cpp energy/barrier_integral.cpp energy/law.cpp solver/triangular_solve.cpp PROPERTIES COMPILE_OPTIONS
                             "${simd_options}")
 set_source_files_properties(util/simd.cpp PROPERTIES COMPILE_DEFINITIONS RBC_SIMD_NAME="${RBC_SIMD_LEVEL}")
 target_include_directories(rbc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

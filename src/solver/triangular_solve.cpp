@@ -5,10 +5,25 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "util/parallel.h"
 
 namespace rbc::solver {
+namespace {
+
+// A row's columns in SIMD lanes, as many as the build's vectors hold (RBC_SIMD: this file is
+// compiled with the geometry's options), at any 8-byte aligned address.
+#if defined(__AVX512F__)
+constexpr int kLanes = 8;
+#elif defined(__AVX2__)
+constexpr int kLanes = 4;
+#else
+constexpr int kLanes = 2;
+#endif
+using Row = double __attribute__((vector_size(8 * kLanes), aligned(8), may_alias));
+
+}  // namespace
 
 // The elimination tree of a Cholesky factor: the parent of column j is the first row below its
 // diagonal. In a postordered tree every subtree is a contiguous range of columns ending at its
@@ -73,7 +88,7 @@ void TriangularSolve::find_supernodes() {
   }
   if (second_node_ < 0) second_node_ = nodes();
   if (separator_node_ < 0) separator_node_ = nodes();
-  block_.assign(offset_.back(), 0.0);
+  block_.assign(offset_.back() + kLanes, 0.0);  // the padding: gather_wide reads a vector from the last row
 }
 
 // Column c0 + q of a supernode holds rows R[q…] of the first column's row list R.
@@ -166,21 +181,39 @@ void forward_node(const Node& n, Target target) {
   }
 }
 
-// Lᵀ x = y below a wide supernode, for its columns [q0, q0 + C): their accumulators stay in
-// registers while the rows stream past (each one's subtractions in row order, as for a narrow one).
-template <int W, int C, class Node>
-void gather_columns(const Node& n, const double* y, int q0, double* acc) {
-  double s[C][W];
-  for (int j = 0; j < C; ++j)
-    for (int c = 0; c < W; ++c) s[j][c] = acc[W * (q0 + j) + c];
-  for (int t = n.k; t < n.rows; ++t) {
-    const double* l = n.L + static_cast<std::size_t>(t) * n.k + q0;
+// Lᵀ x = y below a wide supernode: for each row, its k entries update the k columns'
+// accumulators in Chunks vectors per right-hand side (s[j][c], lane i: column kLanes·j + i), each
+// still taking its rows' subtractions in row order, so the bits are those of the scalar loop. The
+// last vector of a row reads past its k entries into the next row (or the block's padding at the
+// end): those lanes are never stored. With two columns at a time (the loop before, its
+// accumulators interleaved by right-hand side) the hinge apply at level 6 took 9.3 ms on one
+// thread, with eight lanes 7.5.
+template <int W, int Chunks, class Node>
+void gather_wide(const Node& n, const double* y, double* acc) {
+  const int k = n.k;
+  Row s[Chunks][W] = {};
+  for (int q = 0; q < k; ++q)
+    for (int c = 0; c < W; ++c) s[q / kLanes][c][q % kLanes] = acc[W * q + c];
+  for (int t = k; t < n.rows; ++t) {
+    const double* l = n.L + static_cast<std::size_t>(t) * k;
     const double* x = &y[W * n.R[t]];
-    for (int j = 0; j < C; ++j)
-      for (int c = 0; c < W; ++c) s[j][c] -= l[j] * x[c];
+    for (int j = 0; j < Chunks; ++j) {
+      const Row lj = *reinterpret_cast<const Row*>(l + kLanes * j);
+      for (int c = 0; c < W; ++c) s[j][c] -= lj * x[c];
+    }
   }
-  for (int j = 0; j < C; ++j)
-    for (int c = 0; c < W; ++c) acc[W * (q0 + j) + c] = s[j][c];
+  for (int q = 0; q < k; ++q)
+    for (int c = 0; c < W; ++c) acc[W * q + c] = s[q / kLanes][c][q % kLanes];
+}
+
+// f(C) with C = count as a constant, for counts 1 to Most.
+template <int Most, class F, int... Cs>
+void with_count(int count, F&& f, std::integer_sequence<int, Cs...>) {
+  ((count == Cs + 1 ? (f(std::integral_constant<int, Cs + 1>{}), true) : false) || ...);
+}
+template <int Most, class F>
+void with_count(int count, F&& f) {
+  with_count<Most>(count, f, std::make_integer_sequence<int, Most>{});
 }
 
 // Lᵀ x = y: gather from every row below the supernode, then solve its triangle backwards.
@@ -192,9 +225,8 @@ void backward_node(const Node& n, const double* y) {
   for (int q = 0; q < k; ++q)
     for (int c = 0; c < W; ++c) acc[W * q + c] = a[W * q + c];
   if constexpr (K == 0) {
-    int q = 0;
-    for (; q + 4 <= k; q += 4) gather_columns<W, 4>(n, y, q, acc);
-    for (; q < k; ++q) gather_columns<W, 1>(n, y, q, acc);
+    with_count<(Widest + kLanes - 1) / kLanes>((k + kLanes - 1) / kLanes,
+                                               [&](auto C) { gather_wide<W, decltype(C)::value>(n, y, acc); });
   } else {
     for (int t = k; t < n.rows; ++t) {
       const double* l = n.L + static_cast<std::size_t>(t) * k;
