@@ -130,15 +130,6 @@ TEST(Preconditioner, ADueRebuildWaitsForAMoveButNotMoreThanTwice) {
   EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Full), 0.0);
   o.precondition_move = 0.3;
   EXPECT_EQ(solver::RebuildRule::move(o, solver::PreconditionerKind::Vertex), 0.3);
-  // The interval likewise: auto (negative, the default) is 40 iterations with the hinge
-  // preconditioner and 20 with the others; an interval given is taken whatever the kind.
-  EXPECT_EQ(solver::Options{}.precondition_every, -1);
-  o.precondition_every = -1;
-  EXPECT_EQ(solver::RebuildRule::every(o, solver::PreconditionerKind::Hinge), 40);
-  EXPECT_EQ(solver::RebuildRule::every(o, solver::PreconditionerKind::Vertex), 20);
-  EXPECT_EQ(solver::RebuildRule::every(o, solver::PreconditionerKind::Full), 20);
-  o.precondition_every = 7;
-  EXPECT_EQ(solver::RebuildRule::every(o, solver::PreconditionerKind::Hinge), 7);
 }
 
 // Auto takes the vertex preconditioner below kHingeFromVertices vertices and the hinge one from

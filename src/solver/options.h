@@ -29,7 +29,7 @@ struct Options {
   long max_evaluations = 200000;
   int memory = 10;                // L-BFGS curvature pairs
   long checkpoint_every = 10000;  // iterations (verlet: steps) between checkpoints; 0: only the final one
-  int precondition_every = -1;    // iterations between preconditioner rebuilds (< 1: auto)
+  int precondition_every = 20;    // iterations between preconditioner rebuilds
   double precondition_move = -1;  // mean edge lengths a vertex moves before a due rebuild (< 0: auto)
   double sigma = 1.0;             // ε/µm²: shift of the Gauss–Newton preconditioner
   PreconditionerKind preconditioner = PreconditionerKind::Auto;
@@ -105,10 +105,8 @@ void describe_options(Visitor& v) {
   v.integer("solver.checkpoint_every",
             "iterations (verlet: steps) between checkpoints in the run folder, for run --resume; 0: only the final one",
             &Options::checkpoint_every, 0, 1000000000);
-  v.integer(
-      "solver.precondition_every",
-      "iterations between preconditioner rebuilds (-1 or 0, auto: 40 with the hinge preconditioner, 20 with the others)",
-      &Options::precondition_every, -1, 100000);
+  v.integer("solver.precondition_every", "iterations between preconditioner rebuilds", &Options::precondition_every, 1,
+            100000);
   v.real("solver.precondition_move",
          "a due rebuild is skipped until some vertex has moved this many mean edge lengths since the last one "
          "(0: rebuild every precondition_every iterations; -1, auto: 0.1 with the hinge preconditioner, 0 "

@@ -14,15 +14,7 @@ class RebuildRule {
   /// `mean_length`: the mesh's mean edge length (µm), the scale of solver.precondition_move;
   /// `kind`: the preconditioner's, which a negative (auto) precondition_move follows.
   RebuildRule(const Options& o, double mean_length, PreconditionerKind kind)
-      : every_(every(o, kind)), distance_(move(o, kind) * mean_length) {}
-
-  /// Auto: a hinge factor costs ~12 iterations at 40 962 vertices, a vertex one ~6, so the hinge
-  /// one is rebuilt half as often: 40 against 20 saved 0.3 s of 3.3 at level 6, 3.7 s of 31 at
-  /// level 7 and 0.7–1.8 s of 6–14 s on the level-6 vesicles (src/solver/README.md, "Hinge").
-  static long every(const Options& o, PreconditionerKind kind) {
-    if (o.precondition_every >= 1) return o.precondition_every;
-    return kind == PreconditionerKind::Hinge ? 40 : 20;
-  }
+      : every_(o.precondition_every), distance_(move(o, kind) * mean_length) {}
 
   /// Auto: a hinge factor costs ~100 ms at 40 962 vertices, where 0.1 saved 0.8 s of 4.4 at level
   /// 6 and 5 s of 35 at level 7 (src/solver/README.md, "Hinge"); the vertex one keeps every due
@@ -32,9 +24,9 @@ class RebuildRule {
     return kind == PreconditionerKind::Hinge ? 0.1 : 0.0;
   }
 
-  /// Whether to rebuild P before iteration `iter` at x: every solver.precondition_every iterations
-  /// (every()), unless no vertex has moved solver.precondition_move mean edge lengths since the
-  /// last rebuild; but never more than kMaxSkips due rebuilds in a row. Without that bound a run whose end game
+  /// Whether to rebuild P before iteration `iter` at x: every solver.precondition_every iterations,
+  /// unless no vertex has moved solver.precondition_move mean edge lengths since the last rebuild;
+  /// but never more than kMaxSkips due rebuilds in a row. Without that bound a run whose end game
   /// is at round-off, where nothing moves, keeps a factor from far back and never gets ‖∇U‖∞ down:
   /// with 0.3 edge lengths the SDE stages S II and S III went on at ~1e-2 ε/µm for 40 000 evaluations.
   bool due(long iter, const Preconditioner& P, const std::vector<double>& x) {
