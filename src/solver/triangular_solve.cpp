@@ -185,9 +185,8 @@ void forward_node(const Node& n, Target target) {
 // accumulators in Chunks vectors per right-hand side (s[j][c], lane i: column kLanes·j + i), each
 // still taking its rows' subtractions in row order, so the bits are those of the scalar loop. The
 // last vector of a row reads past its k entries into the next row (or the block's padding at the
-// end): those lanes are never stored. With two columns at a time (the loop before, its
-// accumulators interleaved by right-hand side) the hinge apply at level 6 took 9.3 ms on one
-// thread, with eight lanes 7.5.
+// end): those lanes are never stored. With four columns at a time in scalar registers (the loop
+// before) the hinge apply at level 6 took 9.4 ms on one thread, with eight lanes 7.5.
 template <int W, int Chunks, class Node>
 void gather_wide(const Node& n, const double* y, double* acc) {
   const int k = n.k;
