@@ -126,22 +126,24 @@ TriangularSolve::Node TriangularSolve::node(int s, double* y, int width) const {
 
 namespace {
 
+// f(C) with C = count as a constant, for counts 1 to Most.
+template <int Most, class F, int... Cs>
+void with_count(int count, F&& f, std::integer_sequence<int, Cs...>) {
+  ((count == Cs + 1 ? (f(std::integral_constant<int, Cs + 1>{}), true) : false) || ...);
+}
+template <int Most, class F>
+void with_count(int count, F&& f) {
+  with_count<Most>(count, f, std::make_integer_sequence<int, Most>{});
+}
+
 // f(K) with K the supernode width k as a constant where a kernel is specialised for it (1–4),
 // else 0.
 template <class F>
 void with_width(int k, F&& f) {
-  switch (k) {
-    case 1:
-      return f(std::integral_constant<int, 1>{});
-    case 2:
-      return f(std::integral_constant<int, 2>{});
-    case 3:
-      return f(std::integral_constant<int, 3>{});
-    case 4:
-      return f(std::integral_constant<int, 4>{});
-    default:
-      return f(std::integral_constant<int, 0>{});
-  }
+  if (k <= 4)
+    with_count<4>(k, f);
+  else
+    f(std::integral_constant<int, 0>{});
 }
 
 // L y = y: solve the supernode's triangle in place, then subtract from every row below it.
@@ -203,16 +205,6 @@ void gather_wide(const Node& n, const double* y, double* acc) {
   }
   for (int q = 0; q < k; ++q)
     for (int c = 0; c < W; ++c) acc[W * q + c] = s[q / kLanes][c][q % kLanes];
-}
-
-// f(C) with C = count as a constant, for counts 1 to Most.
-template <int Most, class F, int... Cs>
-void with_count(int count, F&& f, std::integer_sequence<int, Cs...>) {
-  ((count == Cs + 1 ? (f(std::integral_constant<int, Cs + 1>{}), true) : false) || ...);
-}
-template <int Most, class F>
-void with_count(int count, F&& f) {
-  with_count<Most>(count, f, std::make_integer_sequence<int, Most>{});
 }
 
 // Lᵀ x = y: gather from every row below the supernode, then solve its triangle backwards.
