@@ -57,7 +57,6 @@ Geometry::Geometry(const mesh::TriMesh& mesh)
       wing_faces_(mesh.num_edges()),
       len_(mesh.num_edges()),
       inv_len_(mesh.num_edges()),
-      unit_(3 * mesh.num_edges()),
       area_(mesh.num_faces()),
       inv_twice_area_(mesh.num_faces()),
       normal_area_(mesh.num_faces()),
@@ -79,22 +78,11 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
   computed_ = needs & (kAreas | kVolume) ? needs | kAreas | kVolume : needs;  // one face loop gives both
   computed_ |= kCoordinates;                                                  // x_ is always current
   const auto& faces = mesh_.faces();
-  // The three passes go through their elements in batches, one stage at a time (the gathers, then
+  // The passes go through their elements in batches, one stage at a time (the gathers, then
   // every square root, then every reciprocal): the square root and the division of one element
-  // form a long dependent chain, and contiguous stages of them run in SIMD lanes.
-  if (needs & kLengths)
-    for_each_batch(mesh_.num_edges(), parallel_, [&](int first, int m) {
-      double* e = &unit_[3 * first];
-      double* l = &len_[first];
-      double* inv = &inv_len_[first];
-      for (int i = 0; i < m; ++i) {
-        sub(&x[3 * ends_[first + i][1]], &x[3 * ends_[first + i][0]], &e[3 * i]);
-        l[i] = dot(&e[3 * i], &e[3 * i]);
-      }
-      for (int i = 0; i < m; ++i) l[i] = std::sqrt(l[i]);
-      for (int i = 0; i < m; ++i) inv[i] = 1.0 / l[i];
-      scale_rows(e, inv, m);
-    });
+  // form a long dependent chain, and contiguous stages of them run in SIMD lanes. The faces come
+  // first, so that one edge pass can take the lengths and, when asked, the angles, whose wings'
+  // normals it reads: ê, needed only there, never goes to memory.
   if (needs & (kAreas | kVolume)) {
     const int n = mesh_.num_faces();
     const double vol = parallel::sum_ranges(n, parallel_, [&](int begin, int end) {
@@ -126,15 +114,26 @@ void Geometry::update(std::span<const double> x, unsigned needs) {
     });
     volume_ = vol / 6.0;
   }
-  if (needs & kAngles)
+  if (needs & kLengths)
     for_each_batch(mesh_.num_edges(), parallel_, [&](int first, int m) {
+      double e[3 * kBatch];
+      double* l = &len_[first];
+      double* inv = &inv_len_[first];
+      for (int i = 0; i < m; ++i) {
+        sub(&x[3 * ends_[first + i][1]], &x[3 * ends_[first + i][0]], &e[3 * i]);
+        l[i] = dot(&e[3 * i], &e[3 * i]);
+      }
+      for (int i = 0; i < m; ++i) l[i] = std::sqrt(l[i]);
+      for (int i = 0; i < m; ++i) inv[i] = 1.0 / l[i];
+      if (!(needs & kAngles)) return;
+      scale_rows(e, inv, m);
       double sine[kBatch], cosine[kBatch], t[kBatch], wings[kBatch];
       for (int i = 0; i < m; ++i) {
         const int j = first + i, fa = wing_faces_[j][0], fb = wing_faces_[j][1];
         const double *na = normal_area_[fa].n, *nb = normal_area_[fb].n;
         double c[3];
         cross(na, nb, c);
-        sine[i] = dot(c, &unit_[3 * j]), cosine[i] = dot(na, nb);
+        sine[i] = dot(c, &e[3 * i]), cosine[i] = dot(na, nb);
         wings[i] = normal_area_[fa].a + normal_area_[fb].a;
       }
       for (int i = 0; i < m; ++i) t[i] = hinge_quotient(sine[i], cosine[i]);
@@ -178,8 +177,14 @@ Geometry::EdgeSums Geometry::edge_sums(double D0, double eps) const {
   return {D0 * a, D0 * a_prime, m, l};
 }
 
+void Geometry::unit_edge(int j, double e[3]) const {
+  sub(&x_[3 * ends_[j][1]], &x_[3 * ends_[j][0]], e);
+  for (int k = 0; k < 3; ++k) e[k] *= inv_len_[j];
+}
+
 void Geometry::length_gradient(int j, double out[6]) const {
-  const double* e = &unit_[3 * j];
+  double e[3];
+  unit_edge(j, e);
   for (int k = 0; k < 3; ++k) out[k] = -e[k], out[3 + k] = e[k];
 }
 
@@ -219,8 +224,10 @@ void Geometry::angle_gradient(int j, double out[12]) const {
   sub(&x_[3 * E.w3], &x_[3 * E.v1], r3);
   sub(&x_[3 * E.w4], &x_[3 * E.v1], r4);
   const double l = len_[j];
-  hinge_kernel(&unit_[3 * j], inv_len_[j], r3, r4, normal_area_[E.fa].n, l * inv_twice_area_[E.fa],
-               normal_area_[E.fb].n, l * inv_twice_area_[E.fb], out);
+  double e[3];
+  unit_edge(j, e);
+  hinge_kernel(e, inv_len_[j], r3, r4, normal_area_[E.fa].n, l * inv_twice_area_[E.fa], normal_area_[E.fb].n,
+               l * inv_twice_area_[E.fb], out);
 }
 
 void hinge_gradient(const double* e, double inv_l, const double* r3, const double* r4, const double* na, double inv_ha,

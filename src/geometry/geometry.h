@@ -89,7 +89,10 @@ class Geometry {
   unsigned computed_ = 0;
   // The reciprocals 1/l and 1/(2a) are kept from the update, which divides once per element
   // anyway: backprop then multiplies (a division costs the core as much as a dozen products).
-  std::vector<double> len_, inv_len_, unit_;   // per edge: l, 1/l, ê (3)
+  // ê is not kept: at level 7 writing it and reading it back cost more than forming it again,
+  // (x_v2 − x_v1)·(1/l), in the angle pass and the gradient kernels (the same bits either way).
+  std::vector<double> len_, inv_len_;          // per edge: l, 1/l
+  void unit_edge(int j, double e[3]) const;    // ê of edge j, from x and 1/l
   std::vector<double> area_, inv_twice_area_;  // per face: a, 1/(2a)
   // Per face its unit normal and, again, its area, in one 32-byte record: the angle pass reads
   // both for each wing of a hinge, and so finds them in one cache line (level 7 0.95–0.99 of the time).
