@@ -142,7 +142,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # 3.11: carries -DHAVE_CSTDDEF
 add_library(rbc_solver STATIC solver/problem.cpp solver/monitor.cpp solver/preconditioner.cpp solver/block_assembly.cpp solver/target_staging.cpp solver/lbfgs.cpp
     solver/newton_cg.cpp solver/regularisation.cpp solver/kink_continuation.cpp solver/verlet.cpp solver/hessian_product.cpp solver/lobpcg.cpp solver/stability.cpp solver/sparse_factor.cpp solver/factor_pattern.cpp solver/triangular_solve.cpp solver/saddle_escape.cpp
-            solver/nlopt_lbfgs.cpp solver/split_hinges.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp)
+            solver/nlopt_lbfgs.cpp solver/split_hinges.cpp solver/ipopt_solver.cpp solver/solve.cpp util/interrupt.cpp util/memory_bound.cpp)
 target_link_libraries(rbc_solver PUBLIC rbc_core PRIVATE NLopt::nlopt PkgConfig::IPOPT rbc_warnings)
 # CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) for the supernodal factorisations; Eigen's own
 # simplicial LDLᵀ without it. SuiteSparse 5 ships no CMake package: found by header and library.

@@ -240,6 +240,24 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
   EXPECT_NEAR(v.r.energy / a.r.energy, 1, 3e-3);
 }
 
+TEST(Solvers, IpoptPastItsMemoryBoundStopsAndSaysSo) {
+  // 1 MB of growth is far less than MUMPS's workspace for the level-3 discocyte (1926 variables):
+  // its allocation fails, and the run must end unconverged, naming the bound, on a finite state.
+  // Cold: from a warm start that already meets the stopping rule, a failed Ipopt changes nothing.
+  std::vector<std::string> tight = kSmallDiscocyte;
+  tight.push_back("solver.ipopt_memory=0.001");
+  tight.push_back("solver.ipopt_warm_start=false");
+  const Solved s = solve(tight, solver::Method::Ipopt);
+  EXPECT_FALSE(s.r.converged);
+  EXPECT_EQ(s.r.stop_reason, "memory_bound") << s.r.message;
+  EXPECT_NE(s.r.message.find("within the bound of"), std::string::npos) << s.r.message;
+  EXPECT_NE(s.r.message.find("solver.ipopt_memory"), std::string::npos) << s.r.message;
+  for (double v : s.r.x) ASSERT_TRUE(std::isfinite(v));
+  // The process's own limit is back where it was: the same scene then converges.
+  const Solved again = solve(kSmallDiscocyte, solver::Method::Ipopt);
+  EXPECT_TRUE(again.r.converged) << again.r.stop_reason << " " << again.r.message;
+}
+
 TEST(Solvers, AllFourStretchTheSmallDiscocyteAlike) {
   // The load enters every solver's evaluations: the level-3 discocyte pulled with 30 pN along x.
   // At the default gtol (3e-4) NLopt's line search ends at its rounding floor, and whether it gets

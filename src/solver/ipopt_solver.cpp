@@ -1,9 +1,11 @@
 #include "solver/ipopt_solver.h"
 
 #include <IpIpoptApplication.hpp>
+#include <IpJournalist.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -12,6 +14,7 @@
 #include "solver/kink_continuation.h"
 #include "solver/split_hinges.h"
 #include "util/interrupt.h"
+#include "util/memory_bound.h"
 
 namespace rbc::solver {
 namespace {
@@ -379,11 +382,43 @@ class MembraneNlp final : public Ipopt::TNLP {
 
 namespace {
 
+std::string gib_text(double gib) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", gib);
+  return text;
+}
+
+// Listens to Ipopt's warnings for MUMPS's word that it could not get the memory it asked for: a
+// failed allocation under the memory bound shows in Ipopt's status only as a failed step.
+class OutOfMemoryJournal final : public Ipopt::Journal {
+ public:
+  OutOfMemoryJournal() : Journal("rbcshape-memory", Ipopt::J_WARNING) {}
+  bool saw() const { return saw_; }
+
+ private:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* text) override { look(text); }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format, va_list ap) override {
+    char text[512];
+    std::vsnprintf(text, sizeof text, format, ap);
+    look(text);
+  }
+  void FlushBufferImpl() override {}
+  void look(const char* text) {
+    const std::string t = text;
+    saw_ = saw_ || t.find("out of memory") != std::string::npos ||
+           t.find("not able to obtain enough memory") != std::string::npos;
+  }
+  bool saw_ = false;
+};
+
 // One Ipopt solve from problem.x(), up to o.ipopt_max_iterations counted from `first`.
 Result solve_once(Problem& problem, const Options& o, Monitor& mon, const SplitHinges& split, bool curvature,
                   Index first) {
   Result r;
   r.constrained = true;
+  // Unknown until Ipopt hands back its end (finalize_solution): a solve that fails before then,
+  // as under the memory bound, must not pass the stopping rule on the defaults.
+  r.gnorm_inf = INFINITY;
   const std::vector<double> x0 = problem.x();
   Ipopt::SmartPtr<MembraneNlp> nlp = new MembraneNlp(problem, o, mon, r, split, curvature, first);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);  // no console output
@@ -406,15 +441,29 @@ Result solve_once(Problem& problem, const Options& o, Monitor& mon, const SplitH
     app->Options()->SetNumericValue("bound_frac", 1e-8);
     app->Options()->SetNumericValue("mu_init", 1e-6);
   }
+  const Ipopt::SmartPtr<OutOfMemoryJournal> memory_journal = new OutOfMemoryJournal;
+  app->Jnlst()->AddJournal(Ipopt::GetRawPtr(memory_journal));
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.stop_reason = "solver_error";
     r.message = "Ipopt failed to initialise";
     r.x = x0;
     return r;
   }
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
-  if (r.x.empty()) r.x = x0;
+  const double budget = o.ipopt_memory < 0 ? 0.75 * memory::available_gib() : o.ipopt_memory;
+  double limit = 0;
+  Ipopt::ApplicationReturnStatus status;
+  {
+    const memory::GrowthBound bound(budget);
+    limit = bound.limit_gib();
+    status = app->OptimizeTNLP(nlp);
+  }
+  if (r.x.empty()) {  // no end from Ipopt: nothing was held, and the start's own residual is reported
+    r.x = x0;
+    r.constrained = false;
+    r.constraint_violation = INFINITY;
+  }
   r.iterations = nlp->iterations();
+  const bool out_of_memory = memory_journal->saw() || status == Ipopt::Insufficient_Memory;
   // One stopping rule for every solver: our own ‖∇L‖∞ ≤ gtol with the constraints met, whatever
   // Ipopt's status says (it also stops at "acceptable" points); with split hinges, on the exact
   // energy with the subgradient at the corner.
@@ -423,10 +472,14 @@ Result solve_once(Problem& problem, const Options& o, Monitor& mon, const SplitH
     r.converged = true;
     r.stop_reason = "gradient";
   } else if (r.stop_reason.empty()) {
-    r.stop_reason = "solver_error";
+    r.stop_reason = out_of_memory ? "memory_bound" : "solver_error";
   }
   r.message = "Ipopt status " + std::to_string(static_cast<int>(status)) + "; constraint violation " +
               std::to_string(r.constraint_violation);
+  if (out_of_memory)
+    r.message += "; Ipopt ran out of memory" +
+                 (limit > 0 ? " within the bound of " + gib_text(limit) + " GiB of address space (solver.ipopt_memory)"
+                            : std::string());
   return r;
 }
 
@@ -455,7 +508,9 @@ Result ipopt(Problem& problem, const Options& o, Monitor& mon) {
   Options first = o;
   first.ipopt_max_iterations = std::min(o.ipopt_max_iterations, kCurvedIterations);
   Result r = solve_once(problem, first, mon, split, true, 0);
-  if (!r.converged && (r.stop_reason == "solver_error" || r.stop_reason == "max_iterations") &&
+  // A failed allocation is retried too: the Hessian without the curvature may factor in less.
+  if (!r.converged &&
+      (r.stop_reason == "solver_error" || r.stop_reason == "memory_bound" || r.stop_reason == "max_iterations") &&
       r.iterations < o.ipopt_max_iterations) {
     const Result curved = r;
     const long used = r.iterations;

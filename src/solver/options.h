@@ -36,6 +36,7 @@ struct Options {
   bool constrain_delta_a = false;    // ipopt: ΔA = ΔA0 as a hard constraint too
   bool ipopt_warm_start = true;      // ipopt: start from the L-BFGS penalty equilibrium
   long ipopt_max_iterations = 1000;  // ipopt: its own iterations (each costs several evaluations)
+  double ipopt_memory = -1;          // ipopt: GiB the process may grow by during Ipopt (−1 auto, 0 unbounded)
   bool kink_continuation = true;     // the DIAD |θ| kink: lbfgs's corner continuation, Ipopt's ℓ1 split
   int stall_iterations = 200;        // lbfgs: the stall test's window (set by the solver, not a config key)
   bool line_search_restart = true;   // lbfgs: retry a failed line search once (set by the solver, not a config key)
@@ -127,6 +128,11 @@ void describe_options(Visitor& v) {
   v.integer("solver.ipopt_max_iterations",
             "ipopt: give up (not converged) after this many Ipopt iterations (besides solver.max_evaluations)",
             &Options::ipopt_max_iterations, 1, 1000000000);
+  v.real("solver.ipopt_memory",
+         "ipopt: GiB of address space the process may add while Ipopt runs; past it MUMPS's allocations fail and "
+         "the run ends, not converged, saying so (-1, auto: three quarters of the memory available when Ipopt "
+         "starts, under a cgroup's memory.max where that is tighter; 0: no bound)",
+         Dim::None, &Options::ipopt_memory, -1, big);
   v.boolean("solver.kink_continuation",
             "the exact-|θ| kink of DIAD: lbfgs (and ipopt's warm start), when stopped there, minimises "
             "corner-smoothed twins (w = 1e-3 … 1e-7 rad); ipopt splits |θ| = p + n at every hinge when DIAD pushes ΔA′ "

@@ -1,0 +1,76 @@
+#include "util/memory_bound.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+namespace rbc::memory {
+namespace {
+
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+
+// The value of `key` (in kB) in a /proc file of "Key: value kB" lines, or −1.
+double proc_kib(const char* path, const std::string& key) {
+  std::ifstream in(path);
+  std::string word;
+  while (in >> word)
+    if (word == key) {
+      double kib = -1;
+      in >> kib;
+      return kib;
+    }
+  return -1;
+}
+
+// A cgroup v2 file holding one number of bytes, or "max"; −1 when absent or unbounded.
+double cgroup_bytes(const char* name) {
+  std::ifstream in(std::string("/sys/fs/cgroup/") + name);
+  std::string value;
+  if (!(in >> value) || value == "max") return -1;
+  try {
+    return std::stod(value);
+  } catch (...) {
+    return -1;
+  }
+}
+
+}  // namespace
+
+double available_gib() {
+  double gib = std::max(0.0, proc_kib("/proc/meminfo", "MemAvailable:")) * 1024 / kGiB;
+  if (const double max = cgroup_bytes("memory.max"), now = cgroup_bytes("memory.current"); max > 0 && now >= 0)
+    gib = std::min(gib, std::max(0.0, max - now) / kGiB);
+  return gib;
+}
+
+double address_space_gib() {
+  return std::max(0.0, proc_kib("/proc/self/status", "VmSize:")) * 1024 / kGiB;
+}
+double peak_address_space_gib() {
+  return std::max(0.0, proc_kib("/proc/self/status", "VmPeak:")) * 1024 / kGiB;
+}
+
+GrowthBound::GrowthBound(double gib) {
+  rlimit lim{};
+  if (gib <= 0 || getrlimit(RLIMIT_AS, &lim) != 0) return;
+  const double limit = address_space_gib() + gib;
+  const auto bytes = static_cast<unsigned long long>(limit * kGiB);
+  if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur <= bytes) return;  // a tighter limit is already set
+  old_soft_ = lim.rlim_cur;
+  lim.rlim_cur = lim.rlim_max == RLIM_INFINITY ? bytes : std::min<unsigned long long>(bytes, lim.rlim_max);
+  if (setrlimit(RLIMIT_AS, &lim) != 0) return;
+  set_ = true;
+  limit_gib_ = static_cast<double>(lim.rlim_cur) / kGiB;
+}
+
+GrowthBound::~GrowthBound() {
+  if (!set_) return;
+  rlimit lim{};
+  getrlimit(RLIMIT_AS, &lim);
+  lim.rlim_cur = old_soft_;
+  setrlimit(RLIMIT_AS, &lim);
+}
+
+}  // namespace rbc::memory
