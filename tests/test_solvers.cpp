@@ -241,6 +241,9 @@ TEST(Solvers, VerletFromTheStressFreeShapeAgreesWithLbfgs) {
 }
 
 TEST(Solvers, IpoptPastItsMemoryBoundStopsAndSaysSo) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer aborts on a failed allocation instead of returning null";
+#endif
   // 1 MB of growth is far less than MUMPS's workspace for the level-3 discocyte (1926 variables):
   // its allocation fails, and the run must end unconverged, naming the bound, on a finite state.
   // Cold: from a warm start that already meets the stopping rule, a failed Ipopt changes nothing.

@@ -96,7 +96,8 @@ struct Escape {
 struct Result {
   std::vector<double> x, x_previous;  // final iterate and the one before (for §8's relative changes)
   bool converged = false;
-  std::string stop_reason;  // gradient | max_evaluations | t_max | interrupted | line_search | solver_error | memory_bound (ipopt)
+  // gradient | max_evaluations | t_max | interrupted | line_search | solver_error | memory_bound (ipopt)
+  std::string stop_reason;
   long iterations = 0, evaluations = 0;
   int factorizations = 0;
   // lbfgs, newton: the preconditioner of the last solve (auto resolved); Auto where none was used.
