@@ -28,6 +28,7 @@ add_executable(rbc_tests
   test_simd.cpp
   test_triangular_solve.cpp
   test_factor_pattern.cpp
+  test_memory_bound.cpp
 )
 target_link_libraries(rbc_tests PRIVATE rbc_sweep GTest::gtest rbc_warnings)
 if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND SUITESPARSECONFIG_LIBRARY)  # the allocator's test

@@ -24,9 +24,9 @@ double proc_kib(const char* path, const std::string& key) {
   return -1;
 }
 
-// A cgroup v2 file holding one number of bytes, or "max"; −1 when absent or unbounded.
-double cgroup_bytes(const char* name) {
-  std::ifstream in(std::string("/sys/fs/cgroup/") + name);
+// A file holding one number of bytes, or "max"; −1 when absent or unbounded.
+double bytes_in(const std::string& path) {
+  std::ifstream in(path);
   std::string value;
   if (!(in >> value) || value == "max") return -1;
   try {
@@ -36,12 +36,31 @@ double cgroup_bytes(const char* name) {
   }
 }
 
+// What the process's memory cgroup (a Slurm job's, a container's) still allows, in bytes, or −1:
+// cgroup v2 names its path on the line "0::<path>" of /proc/self/cgroup, v1 on "<n>:memory:<path>".
+double cgroup_room() {
+  std::ifstream in("/proc/self/cgroup");
+  std::string line;
+  while (std::getline(in, line)) {
+    std::string dir, limit, usage;
+    if (line.rfind("0::", 0) == 0)
+      dir = "/sys/fs/cgroup" + line.substr(3), limit = "/memory.max", usage = "/memory.current";
+    else if (const auto at = line.find(":memory:"); at != std::string::npos)
+      dir = "/sys/fs/cgroup/memory" + line.substr(at + 8), limit = "/memory.limit_in_bytes",
+      usage = "/memory.usage_in_bytes";
+    else
+      continue;
+    const double max = bytes_in(dir + limit), now = bytes_in(dir + usage);
+    if (max > 0 && now >= 0) return std::max(0.0, max - now);
+  }
+  return -1;
+}
+
 }  // namespace
 
 double available_gib() {
   double gib = std::max(0.0, proc_kib("/proc/meminfo", "MemAvailable:")) * 1024 / kGiB;
-  if (const double max = cgroup_bytes("memory.max"), now = cgroup_bytes("memory.current"); max > 0 && now >= 0)
-    gib = std::min(gib, std::max(0.0, max - now) / kGiB);
+  if (const double room = cgroup_room(); room >= 0) gib = std::min(gib, room / kGiB);
   return gib;
 }
 

@@ -9,8 +9,9 @@
 
 namespace rbc::memory {
 
-/// Memory the process could still take, GiB: the kernel's MemAvailable, or what is left under the
-/// cgroup's memory.max where that is tighter (a Slurm job's allocation).
+/// Memory the process could still take, GiB: the kernel's MemAvailable, or what is left under its
+/// memory cgroup's limit (v2 memory.max, v1 memory.limit_in_bytes) where that is tighter, as in a
+/// Slurm job.
 double available_gib();
 
 /// The process's address space now and at its peak, GiB (VmSize, VmPeak of /proc/self/status).
