@@ -131,7 +131,7 @@ void describe_options(Visitor& v) {
   v.real("solver.ipopt_memory",
          "ipopt: GiB of address space the process may add while Ipopt runs; past it MUMPS's allocations fail and "
          "the run ends, not converged, saying so (-1, auto: three quarters of the memory available when Ipopt "
-         "starts, under a cgroup's memory.max where that is tighter; 0: no bound)",
+         "starts, or what the process's memory cgroup leaves where that is tighter; 0: no bound)",
          Dim::None, &Options::ipopt_memory, -1, big);
   v.boolean("solver.kink_continuation",
             "the exact-|θ| kink of DIAD: lbfgs (and ipopt's warm start), when stopped there, minimises "
