@@ -67,9 +67,6 @@ double available_gib() {
 double address_space_gib() {
   return std::max(0.0, proc_kib("/proc/self/status", "VmSize:")) * 1024 / kGiB;
 }
-double peak_address_space_gib() {
-  return std::max(0.0, proc_kib("/proc/self/status", "VmPeak:")) * 1024 / kGiB;
-}
 
 GrowthBound::GrowthBound(double gib) {
   rlimit lim{};
@@ -80,12 +77,11 @@ GrowthBound::GrowthBound(double gib) {
   old_soft_ = lim.rlim_cur;
   lim.rlim_cur = lim.rlim_max == RLIM_INFINITY ? bytes : std::min<unsigned long long>(bytes, lim.rlim_max);
   if (setrlimit(RLIMIT_AS, &lim) != 0) return;
-  set_ = true;
   limit_gib_ = static_cast<double>(lim.rlim_cur) / kGiB;
 }
 
 GrowthBound::~GrowthBound() {
-  if (!set_) return;
+  if (limit_gib_ == 0) return;
   rlimit lim{};
   getrlimit(RLIMIT_AS, &lim);
   lim.rlim_cur = old_soft_;

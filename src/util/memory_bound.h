@@ -14,9 +14,8 @@ namespace rbc::memory {
 /// Slurm job.
 double available_gib();
 
-/// The process's address space now and at its peak, GiB (VmSize, VmPeak of /proc/self/status).
+/// The process's address space now, GiB (VmSize of /proc/self/status).
 double address_space_gib();
-double peak_address_space_gib();
 
 class GrowthBound {
  public:
@@ -29,8 +28,7 @@ class GrowthBound {
   double limit_gib() const { return limit_gib_; }
 
  private:
-  double limit_gib_ = 0;
-  bool set_ = false;
+  double limit_gib_ = 0;  // 0: the guard set nothing, and gives nothing back
   unsigned long long old_soft_ = 0;
 };
 
