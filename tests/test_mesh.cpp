@@ -1,6 +1,7 @@
 // Procedural meshes, topology checks and the CGAL tools.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/shape_measures.h"
@@ -134,6 +135,26 @@ TEST(TriMesh, FaceEdgesAreEachFacesOwnThreeEdgesOppositeTheirCorners) {
       EXPECT_TRUE(corner != e.v1 && corner != e.v2) << "face " << f << " corner " << k << " edge " << j;
     }
   }
+}
+
+// The edges are numbered where the face list first reaches them (each face's new edges are the
+// next ones in the list), checked against each face's own edges on a mesh whose face list is
+// shuffled, so that the order is not the icosphere's by construction.
+TEST(TriMesh, EdgesAreNumberedInTheOrderTheFacesFirstReachThem) {
+  const auto s = mesh::unit_icosphere(2);
+  std::vector<mesh::Face> faces = s.mesh.faces();
+  for (std::size_t i = 0; i < faces.size(); ++i) std::swap(faces[i], faces[(7 * i + 3) % faces.size()]);
+  const mesh::TriMesh m(s.mesh.num_vertices(), faces);
+  int reached = 0;
+  std::vector<bool> seen(m.num_edges(), false);
+  for (int f = 0; f < m.num_faces(); ++f) {
+    std::vector<int> first;  // the edges face f reaches first
+    for (int j : m.face_edges()[f])
+      if (!seen[j]) first.push_back(j), seen[j] = true;
+    std::sort(first.begin(), first.end());
+    for (int j : first) EXPECT_EQ(j, reached++) << "face " << f;
+  }
+  EXPECT_EQ(reached, m.num_edges());
 }
 
 TEST(CheckGeometry, RefusesNaNDegenerateAndInwardMeshes) {

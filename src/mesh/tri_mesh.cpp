@@ -64,19 +64,24 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
                                      "(inconsistent orientation) or a non-manifold edge (face " +
                                      std::to_string(f) + ")"));
     }
+  // Each undirected edge once, numbered where the face list first reaches it (at the earlier of
+  // its two faces), so that the edge loops and the face scatter walk the arrays in the same
+  // order: at 160 000 vertices an evaluation took 9 % less than with edges numbered at their
+  // v1 < v2 half (geometry/README.md). v1 < v2, and fa is the face that traverses v1→v2.
   edges_.reserve(half.size() / 2);
   for (std::size_t f = 0; f < faces_.size(); ++f)
     for (int k = 0; k < 3; ++k) {
-      int a = faces_[f][k], b = faces_[f][(k + 1) % 3], c = faces_[f][(k + 2) % 3];
+      int a = faces_[f][k], b = faces_[f][(k + 1) % 3];
       auto twin = half.find(key(b, a));
       if (twin == half.end())
         throw InputError(located(
             source, 0,
             "open mesh: boundary edge " + edge_name(a, b) + " of face " + std::to_string(f) + " has no neighbour"));
-      if (a > b) continue;  // each undirected edge once, from its a<b half
-      const Face& g = faces_[twin->second];
-      int d = g[0] + g[1] + g[2] - a - b;
-      edges_.push_back({a, b, static_cast<int>(f), twin->second, c, d});
+      if (twin->second < static_cast<int>(f)) continue;  // numbered at the earlier face
+      int fa = static_cast<int>(f), fb = twin->second;
+      if (a > b) std::swap(a, b), std::swap(fa, fb);
+      const Face &A = faces_[fa], &B = faces_[fb];
+      edges_.push_back({a, b, fa, fb, A[0] + A[1] + A[2] - a - b, B[0] + B[1] + B[2] - a - b});
     }
   // The wing vertex w3 is fa's corner opposite the edge, w4 fb's.
   face_edges_.assign(faces_.size(), {0, 0, 0});

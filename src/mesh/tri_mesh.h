@@ -10,8 +10,9 @@ namespace rbc::mesh {
 
 using Face = std::array<int, 3>;
 
-/// Edge (spring, hinge) j with end vertices v1, v2; face A = (v1, v2, w3) traverses v1→v2 and
-/// face B = (v2, v1, w4) traverses v2→v1, both outward (docs/model.md §3).
+/// Edge (spring, hinge) j with end vertices v1 < v2; face A = (v1, v2, w3) traverses v1→v2 and
+/// face B = (v2, v1, w4) traverses v2→v1, both outward (docs/model.md §3). The edges are numbered
+/// in the order the face list first reaches them: min(fa, fb) never decreases with j.
 struct Edge {
   int v1, v2;  // end vertices
   int fa, fb;  // the two faces
