@@ -3,7 +3,8 @@
 // growth of BM_Evaluate's counter from level 6 on follows where these two step up.
 // BM_MemoryStream: c = a + b·c over three arrays of `mb` MB in all (counter: bytes per second).
 // BM_MemoryGather: the sum of an `mb`/3 MB array read in a shuffled order (counter: ns per element;
-// the reads are independent, so this is what the core overlaps, not one miss's latency).
+// the reads are independent, so this is what the core overlaps, not one miss's latency). The sizes
+// are multiples of four elements.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -37,8 +38,9 @@ void BM_MemoryGather(benchmark::State& state) {
   std::iota(order.begin(), order.end(), 0u);
   std::shuffle(order.begin(), order.end(), std::mt19937(1));
   for (auto _ : state) {
-    double s = 0;
-    for (std::uint32_t i : order) s += a[i];
+    double s[4] = {0, 0, 0, 0};  // four chains of additions, so that the adds do not set the pace
+    for (std::size_t i = 0; i + 4 <= n; i += 4)
+      for (int k = 0; k < 4; ++k) s[k] += a[order[i + k]];
     benchmark::DoNotOptimize(s);
   }
   state.counters["ns_per_element"] = benchmark::Counter(
