@@ -3,8 +3,7 @@
 // growth of BM_Evaluate's counter from level 6 on follows where these two step up.
 // BM_MemoryStream: c = a + b·c over three arrays of `mb` MB in all (counter: bytes per second).
 // BM_MemoryGather: the sum of an `mb`/3 MB array read in a shuffled order (counter: ns per element;
-// the reads are independent, so this is what the core overlaps, not one miss's latency). The sizes
-// are multiples of four elements.
+// the reads are independent, so this is what the core overlaps, not one miss's latency).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -32,14 +31,14 @@ void BM_MemoryStream(benchmark::State& state) {
 }
 
 void BM_MemoryGather(benchmark::State& state) {
-  const std::size_t n = doubles_per_array(state);
+  const std::size_t n = doubles_per_array(state) / 4 * 4;
   std::vector<double> a(n, 1.0);
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::shuffle(order.begin(), order.end(), std::mt19937(1));
   for (auto _ : state) {
     double s[4] = {0, 0, 0, 0};  // four chains of additions, so that the adds do not set the pace
-    for (std::size_t i = 0; i + 4 <= n; i += 4)
+    for (std::size_t i = 0; i < n; i += 4)
       for (int k = 0; k < 4; ++k) s[k] += a[order[i + k]];
     benchmark::DoNotOptimize(s);
   }
