@@ -66,7 +66,7 @@ TriMesh::TriMesh(int num_vertices, std::vector<Face> faces, const std::string& s
     }
   // Each undirected edge once, numbered where the face list first reaches it (at the earlier of
   // its two faces), so that the edge loops and the face scatter walk the arrays in the same
-  // order: at 160 000 vertices an evaluation took 9 % less than with edges numbered at their
+  // order: at 160 000 vertices an evaluation took 8 % less than with edges numbered at their
   // v1 < v2 half (geometry/README.md). v1 < v2, and fa is the face that traverses v1→v2.
   edges_.reserve(half.size() / 2);
   for (std::size_t f = 0; f < faces_.size(); ++f)
